@@ -1,30 +1,39 @@
-"""Backend ``"ipopt"``: IPOPT (with MUMPS) through CasADi, as in the paper.
+"""Backend ``"ipopt"``: IPOPT (with MUMPS) through CasADi, as in the paper (extra ``ipopt``).
 
 One parametric NLP is built per grid size N and reused: its parameters are
 :math:`\\bar{z}_i / g` and :math:`\\dot{\\bar{z}}_i / g`, and the linear
-rows are passed as bounds. The initial guess is the paper's LIPM profile
-:math:`\\varphi_j = s_j^2 g / z_f`, clipped into the polytope. Bounds are not
-relaxed (``bound_relax_factor = 0``) so that a returned point satisfies them
-exactly; a solution is reported ``found`` only after checking every
-constraint to 1e-9.
+rows (:mod:`vhip.problem.polytope`) are passed as bounds. The cost (32) and
+the boundedness equality (44) are transcribed into CasADi expressions here
+(the only other copy of those equations, checked against
+:mod:`vhip.problem.boundedness` by the tests). The initial guess is the
+paper's LIPM profile :math:`\\varphi_j = s_j^2 g / z_f`, clipped into the
+polytope. Bounds are not relaxed (``bound_relax_factor = 0``) so that a
+returned point satisfies them exactly; a solution is reported ``found`` only
+after checking every constraint to :data:`FEASIBILITY_TOLERANCE`.
+
+Thread safety: each thread builds its own NLP objects, and calls into IPOPT
+are serialised by a lock (MUMPS keeps process-wide state and crashes when
+two factorisations run at once).
 """
 
 from __future__ import annotations
 
+import threading
 import time
-from functools import lru_cache
 from typing import Any
 
-import casadi
 import numpy as np
+from numpy.typing import NDArray
 
-from ..capture_problem import CaptureProblem
-from ..solution import CaptureSolution, SolutionStatus
-from . import _kernel
-from .dedicated import STATUS_FROM_CODE
+from .._optional import require
+from ..problem.capture_problem import CaptureProblem
+from ..problem.polytope import extreme_points, linear_status
+from ..problem.solution import CaptureSolution
+from ..problem.status import STATUS_OF_CODE, Code, SolutionStatus
+from .backend import Backend
 
-NAME = "ipopt"
 FEASIBILITY_TOLERANCE = 1e-9
+"""Largest constraint violation of a point reported found."""
 
 OPTIONS: dict[str, Any] = {
     "print_time": False,
@@ -36,76 +45,100 @@ OPTIONS: dict[str, Any] = {
     "ipopt.max_iter": 500,
 }
 
+_IPOPT_LOCK = threading.Lock()
 
-@lru_cache(maxsize=16)
-def _nlp(nb_steps: int, delta_key: tuple[float, ...]) -> Any:
-    delta = np.array(delta_key)
+
+def _build_nlp(nb_steps: int, delta: NDArray[np.float64]) -> Any:
+    """The parametric NLP of Problem 2 for grid size N (variables phi_1..phi_N)."""
+    casadi = require("casadi")
     n = nb_steps
     x = casadi.SX.sym("phi", n)
     p = casadi.SX.sym("p", 2)  # (zbar / g, zbar_deriv / g)
     roots = casadi.sqrt(x)
-    integral = delta[0] / roots[0]
+    integral = delta[0] / roots[0]  # Eq. (30) with phi_0 = 0
     for j in range(1, n):
         integral += delta[j] / (roots[j] + roots[j - 1])
-    bound = integral - p[0] * roots[n - 1] - p[1]
+    bound = integral - p[0] * roots[n - 1] - p[1]  # Eq. (44)
     lam = [x[0] / delta[0]] + [(x[j] - x[j - 1]) / delta[j] for j in range(1, n)]
-    objective = sum((lam[j] - lam[j - 1]) ** 2 for j in range(1, n))
+    objective = sum((lam[j] - lam[j - 1]) ** 2 for j in range(1, n))  # Eq. (32)
     rows = [x[j] - x[j - 1] for j in range(1, n)]
     g = casadi.vertcat(*rows, bound)
     return casadi.nlpsol("vhip_capture", "ipopt", {"x": x, "p": p, "f": objective, "g": g}, OPTIONS)
 
 
-def solve(problem: CaptureProblem) -> CaptureSolution:
-    """Solve a capture problem with IPOPT.
+class IpoptBackend(Backend):
+    """IPOPT through CasADi (the paper's solver)."""
 
-    Linear infeasibility (empty omega range, unreachable target height) is
-    decided before calling IPOPT; otherwise the verdict is IPOPT's.
-    """
-    start = time.perf_counter()
-    lo, hi = problem.row_bounds()
-    code = _kernel.linear_status(lo, hi)
-    if code >= 0:
-        status, message = STATUS_FROM_CODE[code]
-        return CaptureSolution(problem, status, message, NAME, None, time.perf_counter() - start)
-    n = problem.nb_steps
-    phi_min = np.empty(n + 1)
-    phi_max = np.empty(n + 1)
-    _kernel.extreme_points(problem.delta, lo, hi, phi_min, phi_max)
-    lbx = phi_min[1:].copy()
-    ubx = phi_max[1:].copy()
-    lbx[0], ubx[0] = max(lbx[0], lo[0]), min(ubx[0], hi[0])
-    lbx[-1], ubx[-1] = max(lbx[-1], lo[n]), min(ubx[-1], hi[n])
-    ubx = np.maximum(ubx, lbx)  # rounding can cross a degenerate (single-point) range
-    z_f = 0.5 * sum(problem.target_height_range)
-    x0 = np.clip(problem.s[1:] ** 2 * problem.gravity / z_f, lbx, ubx)
-    nlp = _nlp(n, tuple(problem.delta.tolist()))
-    g = problem.gravity
-    try:
-        result = nlp(
-            x0=x0,
-            p=[problem.init_zbar / g, problem.init_zbar_deriv / g],
-            lbx=lbx,
-            ubx=ubx,
-            lbg=np.concatenate((lo[1:n], [0.0])),
-            ubg=np.concatenate((hi[1:n], [0.0])),
-        )
-    except RuntimeError as exc:  # CasADi reports bad data or evaluation errors this way
-        message = f"IPOPT: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
-        return CaptureSolution(
-            problem, SolutionStatus.SOLVER_FAILURE, message, NAME, None, time.perf_counter() - start
-        )
-    stats = nlp.stats()
-    elapsed = time.perf_counter() - start
-    phi = np.concatenate(([0.0], np.asarray(result["x"]).reshape(-1)))
-    ipopt_status = str(stats.get("return_status", "unknown"))
-    iterations = int(stats.get("iter_count", 0))
-    violation = problem.constraint_violation(phi)
-    if violation <= FEASIBILITY_TOLERANCE:
-        status = SolutionStatus.OPTIMAL if stats.get("success", False) else SolutionStatus.FEASIBLE
-        return CaptureSolution(problem, status, f"IPOPT: {ipopt_status}", NAME, phi, elapsed, iterations)
-    if ipopt_status in ("Infeasible_Problem_Detected", "Restoration_Failed"):
-        status = SolutionStatus.BOUNDEDNESS_INFEASIBLE
-    else:
-        status = SolutionStatus.SOLVER_FAILURE
-    message = f"IPOPT: {ipopt_status} (constraint violation {violation:.2e})"
-    return CaptureSolution(problem, status, message, NAME, None, elapsed, iterations)
+    name = "ipopt"
+    supports_warm_start = False
+    thread_safe = True
+
+    def __init__(self) -> None:
+        require("casadi")
+        self._local = threading.local()
+
+    def _nlp(self, problem: CaptureProblem) -> Any:
+        cache = getattr(self._local, "nlps", None)
+        if cache is None:
+            cache = self._local.nlps = {}
+        n = problem.nb_steps
+        if n not in cache:
+            cache[n] = _build_nlp(n, np.asarray(problem.delta))
+        return cache[n]
+
+    def solve(
+        self, problem: CaptureProblem, warm_start: NDArray[np.float64] | None = None
+    ) -> CaptureSolution:
+        """Solve with IPOPT; linear infeasibility is decided before calling it, the rest is IPOPT's verdict."""
+        self._ignore_warm_start(warm_start)
+        start = time.perf_counter()
+        lo, hi = problem.row_bounds()
+        code = linear_status(lo, hi)
+        if code != Code.FEASIBLE_VERDICT:
+            status, message = STATUS_OF_CODE[code]
+            return CaptureSolution(problem, status, message, self.name, None, time.perf_counter() - start)
+        n = problem.nb_steps
+        phi_min = np.empty(n + 1)
+        phi_max = np.empty(n + 1)
+        extreme_points(lo, hi, phi_min, phi_max)
+        lbx = phi_min[1:].copy()
+        ubx = np.maximum(phi_max[1:], lbx)  # rounding can cross a degenerate (single-point) range
+        z_f = 0.5 * sum(problem.target_height_range)
+        x0 = np.clip(problem.s[1:] ** 2 * problem.gravity / z_f, lbx, ubx)
+        nlp = self._nlp(problem)
+        g = problem.gravity
+        try:
+            with _IPOPT_LOCK:
+                result = nlp(
+                    x0=x0,
+                    p=[problem.init_zbar / g, problem.init_zbar_deriv / g],
+                    lbx=lbx,
+                    ubx=ubx,
+                    lbg=np.concatenate((lo[1:n], [0.0])),
+                    ubg=np.concatenate((hi[1:n], [0.0])),
+                )
+                stats = nlp.stats()
+        except RuntimeError as exc:  # CasADi reports bad data or evaluation errors this way
+            message = f"IPOPT: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
+            return CaptureSolution(
+                problem, SolutionStatus.SOLVER_FAILURE, message, self.name, None, time.perf_counter() - start
+            )
+        elapsed = time.perf_counter() - start
+        phi = np.concatenate(([0.0], np.asarray(result["x"]).reshape(-1)))
+        ipopt_status = str(stats.get("return_status", "unknown"))
+        iterations = int(stats.get("iter_count", 0))
+        violation = problem.constraint_violation(phi)
+        if violation <= FEASIBILITY_TOLERANCE:
+            status = SolutionStatus.OPTIMAL if stats.get("success", False) else SolutionStatus.FEASIBLE
+            return CaptureSolution(problem, status, f"IPOPT: {ipopt_status}", self.name, phi, elapsed, iterations)
+        if ipopt_status in ("Infeasible_Problem_Detected", "Restoration_Failed"):
+            status = SolutionStatus.BOUNDEDNESS_INFEASIBLE
+        elif ipopt_status == "Maximum_Iterations_Exceeded":
+            status = SolutionStatus.ITERATION_LIMIT
+        else:
+            status = SolutionStatus.SOLVER_FAILURE
+        message = f"IPOPT: {ipopt_status} (constraint violation {violation:.2e})"
+        return CaptureSolution(problem, status, message, self.name, None, elapsed, iterations)
+
+
+__all__ = ["FEASIBILITY_TOLERANCE", "IpoptBackend"]

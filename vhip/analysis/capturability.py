@@ -20,9 +20,11 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .capture_problem import CaptureProblem
-from .exceptions import NoSolutionFound, StateError, VHIPError
-from .solvers import _kernel
+from ..control.base import Controller
+from ..exceptions import NoSolutionFound, ProblemError, StateError
+from ..problem.capture_problem import CaptureProblem
+from ..problem.polytope import verdict
+from ..problem.status import Code
 
 
 def z_crit(z: float, zd: float, omega: float, gravity: float) -> float:
@@ -64,26 +66,35 @@ def is_viable_2d(
 
 def problem_is_feasible(problem: CaptureProblem) -> bool:
     """Exact feasibility of a capture problem (no optimisation): the dedicated solver's verdict."""
+    if not isinstance(problem, CaptureProblem):
+        raise ProblemError("problem", problem, "must be a vhip.CaptureProblem")
     lo, hi = problem.row_bounds()
     n = problem.nb_steps
-    alpha, beta = problem.kernel_data[6:8]
-    return _kernel.verdict(problem.delta, lo, hi, alpha, beta, np.empty(n + 1), np.empty(n + 1)) < 0
+    g = problem.gravity
+    code = verdict(
+        np.ascontiguousarray(problem.delta), lo, hi, problem.init_zbar / g, problem.init_zbar_deriv / g,
+        np.empty(n + 1), np.empty(n + 1),
+    )
+    return code == Code.FEASIBLE_VERDICT
 
 
-def is_capturable(controller: object, com: ArrayLike, comd: ArrayLike) -> bool:
-    """Whether a stabilizer's capture problem for a state is feasible.
+def is_capturable(controller: Controller, com: ArrayLike, comd: ArrayLike) -> bool:
+    """Whether a controller's capture problem for a state is feasible.
 
-    Works with :class:`vhip.stabilizers.Stabilizer2D` and ``Stabilizer3D``:
+    Works with :class:`vhip.control.Stabilizer2D` and ``Stabilizer3D``:
     the state is capturable by that controller's model (2D: CoP fixed at the
     contact point; 3D: power-law CoP of gain k) iff its discretised problem
     is feasible, which the dedicated solver decides exactly. States the
     controller cannot act on (not planar in 2D...) are not capturable.
+
+    Raises:
+        ProblemError: ``controller`` is not a :class:`vhip.control.Controller`.
     """
+    if not isinstance(controller, Controller):
+        raise ProblemError("controller", controller, "must be a vhip.control.Controller")
     try:
-        controller.compute(com, comd)  # type: ignore[attr-defined]
+        controller.compute(com, comd)
     except (NoSolutionFound, StateError):
-        return False
-    except VHIPError:
         return False
     return True
 

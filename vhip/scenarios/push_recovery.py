@@ -16,8 +16,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from .contact import Contact, rotation_from_rpy
-from .pendulum import DEFAULT_GRAVITY
+from ..model.constants import DEFAULT_GRAVITY
+from ..model.contact import Contact, rotation_from_rpy
+from ..model.frame import horizontal_axis
 
 MASS = 38.0  # [kg]
 TARGET_HEIGHT = 0.8  # [m]
@@ -46,10 +47,9 @@ class Scenario:
 
 def sagittal_frame(com: NDArray[np.float64], contact_point: NDArray[np.float64]) -> NDArray[np.float64]:
     """Rows e_x, e_y, e_z of the frame of Fig. 1 (e_x from the CoM towards the contact)."""
-    offset = (contact_point - com)[:2]
-    dist = float(np.linalg.norm(offset))
-    ex = offset / dist if dist > 0 else np.array([1.0, 0.0])
-    return np.array([[ex[0], ex[1], 0.0], [-ex[1], ex[0], 0.0], [0.0, 0.0, 1.0]])
+    rel = np.asarray(com, dtype=float) - np.asarray(contact_point, dtype=float)
+    ex0, ex1 = horizontal_axis(rel[0], rel[1], 0.0, 0.0, 0.0)
+    return np.array([[ex0, ex1, 0.0], [-ex1, ex0, 0.0], [0.0, 0.0, 1.0]])
 
 
 def push_recovery(
@@ -61,7 +61,7 @@ def push_recovery(
     gravity: float = DEFAULT_GRAVITY,
 ) -> Scenario:
     """The default scenario; ``velocity`` is expressed in the frame of Fig. 1."""
-    contact = Contact(contact_position, rotation_from_rpy(*contact_rpy), shape=foot)
+    contact = Contact(contact_position, rotation_from_rpy(*contact_rpy), half_sizes=foot)
     com = np.array([0.0, 0.0, target_height])
     frame = sagittal_frame(com, contact.position)
     comd = np.asarray(velocity, dtype=float) @ frame

@@ -1,0 +1,18 @@
+"""Layer 4, control: the controller contract, the stabilizers of the paper, and peer controllers."""
+
+from .base import Controller, ControllerLimits
+from .controls import Controls
+from .peers import CapturePointController, DCMController, KoolenController
+from .stabilizer2d import Stabilizer2D
+from .stabilizer3d import Stabilizer3D
+
+__all__ = [
+    "CapturePointController",
+    "Controller",
+    "ControllerLimits",
+    "Controls",
+    "DCMController",
+    "KoolenController",
+    "Stabilizer2D",
+    "Stabilizer3D",
+]

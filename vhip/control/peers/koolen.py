@@ -1,0 +1,94 @@
+r"""The 2D CoM-height-variation controller of Koolen, Posa and Tedrake (Humanoids 2016).
+
+With the CoP fixed at the contact point and the CoM on a path :math:`z = f(x)`,
+the quantity :math:`E = \tfrac12 (\dot{x} h)^2 - g \int_0^x \xi h(\xi) d\xi`,
+:math:`h = f - x f'`, is conserved; the CoM stops above the CoP at
+:math:`z_f = f(0)` iff :math:`E = 0`. A cubic :math:`f(x) = z_f + a_1 x +
+a_2 x^2 + a_3 x^3` through the current state (:math:`f(x_0) = z_0`,
+:math:`f'(x_0) = \dot{z}_0 / \dot{x}_0`) with :math:`E = 0` is a linear
+system; the stiffness then follows from the path: :math:`\lambda = (g +
+f''(x_0) \dot{x}_0^2) / h(x_0)`, clamped to the bounds. The motion is taken
+in the sagittal plane of Fig. 1 (lateral motion ignored).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ... import _validation as check
+from ...model.constants import DEFAULT_GRAVITY
+from ...model.contact import Contact
+from ...model.frame import to_frame
+from ..controls import Controls
+from .base import HEIGHT_GAINS, PeerController, clamp
+
+
+class KoolenController(PeerController):
+    r"""2D CoM-height-variation controller of Koolen, Posa and Tedrake (Humanoids 2016).
+
+    Args:
+        contact: Stance contact; its position is the fixed CoP.
+        target_height: :math:`z_f` [m].
+        lambda_min: Minimum stiffness [s^-2].
+        lambda_max: Maximum stiffness [s^-2].
+        gravity: Gravity [m s^-2].
+        rest_distance: Horizontal distance [m] below which a height PD takes over.
+        mass: Mass [kg] for the contact force.
+    """
+
+    def __init__(
+        self,
+        contact: Contact,
+        target_height: float | Sequence[float],
+        lambda_min: float,
+        lambda_max: float,
+        gravity: float = DEFAULT_GRAVITY,
+        rest_distance: float = 1e-4,
+        mass: float | None = None,
+    ) -> None:
+        super().__init__(contact, target_height, lambda_min, lambda_max, gravity, 0.0, mass)
+        self.rest_distance = check.nonnegative("rest_distance", rest_distance, unit="m")
+
+    def path_coefficients(self, x0: float, xd0: float, z0: float, zd0: float) -> NDArray[np.float64]:
+        """Coefficients (a1, a2, a3) of the cubic path through the state with zero orbital energy."""
+        g, zf = self.gravity, self.target_height
+        slope = zd0 / xd0
+        h0 = z0 - x0 * slope
+        # f(x0) = z0;  f'(x0) = slope;  E = 0:
+        # 0.5 xd0^2 h0^2 = g (zf x0^2 / 2 - a2 x0^4 / 4 - 2 a3 x0^5 / 5)
+        M = np.array(
+            [
+                [x0, x0**2, x0**3],
+                [1.0, 2 * x0, 3 * x0**2],
+                [0.0, g * x0**4 / 4, 2 * g * x0**5 / 5],
+            ]
+        )
+        rhs = np.array([z0 - zf, slope, g * zf * x0**2 / 2 - 0.5 * xd0**2 * h0**2])
+        return np.linalg.solve(M, rhs)
+
+    def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
+        """CoP [m] (the contact point) and stiffness [s^-2] for the measured CoM state."""
+        c, v = self._state(com, comd)
+        rel = c - self.contact.position
+        ex0, ex1 = self._e_x(c, v)
+        x0, _ = to_frame(ex0, ex1, rel[0], rel[1])  # CoM behind the CoP: x0 < 0
+        xd0, _ = to_frame(ex0, ex1, v[0], v[1])
+        cop = self.contact.position.copy()
+        if abs(x0) < self.rest_distance or xd0 <= 0.0:
+            lam = self._height_stiffness(c, v, cop, *HEIGHT_GAINS)
+            return self._controls(cop, lam, self.omega, c, v)
+        z0, zd0 = rel[2], v[2]
+        _, a2, a3 = self.path_coefficients(x0, xd0, z0, zd0)
+        slope = zd0 / xd0
+        h0 = z0 - x0 * slope
+        curvature = 2 * a2 + 6 * a3 * x0
+        lam = (self.gravity + curvature * xd0**2) / h0 if h0 > 0 else self.lambda_max
+        lam = clamp(lam, self.lambda_min, self.lambda_max)
+        return self._controls(cop, lam, math.sqrt(lam), c, v)
+
+
+__all__ = ["KoolenController"]

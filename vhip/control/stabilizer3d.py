@@ -1,0 +1,304 @@
+r"""3D balance with CoP and CoM-height variations (Problem 2, Section IV-B).
+
+CoP strategy :math:`\mathbf{p}(s) = \mathbf{p}_i (s \omega / \omega_i)^{k-1}`
+(42), omega bounds from the contact polygon (43), controls from (47) with the
+corrected (48): :math:`\mathbf{p}_i^* = k (\bar{\mathbf{c}}_i +
+\dot{\bar{\mathbf{c}}}_i / \omega_i^*)`.
+
+With the ``"dedicated"`` backend the whole cycle runs in one compiled call
+(:mod:`vhip.solvers.dedicated.cycle3d`); other backends use
+:meth:`Stabilizer3D.compute_reference`, which calls the same compiled frame
+functions from Python. Both give the same controls (tested).
+
+Thread safety: :meth:`Stabilizer3D.compute` keeps no state between calls
+(each call allocates its outputs), so one stabilizer may serve several
+threads; with ``warm_start=True`` the previous solution is kept per thread.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+import warnings
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _validation as check
+from ..exceptions import NoSolutionFound, ProblemError, StateError
+from ..model.constants import DEFAULT_GRAVITY
+from ..model.contact import Contact
+from ..model.frame import (
+    from_frame,
+    height_above_surface,
+    horizontal_axis,
+    is_at_rest,
+    lift_onto_plane,
+    omega_bounds,
+    to_frame,
+)
+from ..problem.capture_problem import CaptureProblem
+from ..problem.solution import CaptureSolution
+from ..problem.status import STATUS_OF_CODE, Code, is_found
+from ..solvers.dedicated.cycle3d import CycleResult, cycle_spec
+from .controls import Controls
+from .stabilizer import DEFAULT_REST_TOLERANCE, StabilizerBase
+
+ADAPTIVE_GAIN_RATIO = 0.7
+"""Ratio r of the adaptive gain grid :math:`k_i = 1 + (k_{\\max} - 1) r^i`."""
+
+ADAPTIVE_GAIN_COUNT = 24
+"""Number of gains of the adaptive grid (down to about 1.0003 for k_max = 2)."""
+
+_EMPTY = np.empty(0)  # writable (size 0): the compiled cycle sees one signature
+_FOUND = (Code.OPTIMAL, Code.FEASIBLE)
+
+
+def _gain(field: str, value: Any) -> float:
+    gain = check.real(field, value)
+    if not gain > 1.0:
+        raise ProblemError(field, value, "must be a finite number > 1 (or 'adaptive' for cop_gain)")
+    return gain
+
+
+class Stabilizer3D(StabilizerBase):
+    r"""3D balance with CoP and CoM-height variations (Problem 2).
+
+    Args:
+        contact: Stance contact (any convex polygon, possibly tilted).
+        target_height: Stationary CoM height :math:`z_f` above the contact
+            point [m], or a range ``(z_min, z_max)`` (Section III-B).
+        lambda_min: Minimum stiffness [s^-2].
+        lambda_max: Maximum stiffness [s^-2].
+        nb_steps: Grid size N (2 to 1000).
+        gravity: Gravity [m s^-2].
+        solver: Capture-problem backend (default ``"dedicated"``).
+        cop_gain: Power-law CoP gain :math:`k > 1` of Eq. (42), or
+            ``"adaptive"``: per cycle, the largest k of the geometric grid
+            :math:`1 + (k_{\max} - 1)\, 0.7^i` (i = 0..23) whose problem is
+            feasible. It is the paper's :math:`k_{\max}` where that works, and
+            a smaller k otherwise: the initial CoP :math:`k \boldsymbol{\xi}`
+            then reaches further, up to the capture point itself as k -> 1, so
+            that the whole foot is used.
+        rest_tolerance: Distance [m] and speed [m/s] below which the CoM is
+            at rest at its target.
+        warm_start: Start each solve from the previous cycle's solution (per
+            thread; backends that cannot use it ignore it with one warning).
+        max_cop_gain: :math:`k_{\max}` of the adaptive gain.
+        cop_margin: Distance [m] kept between the planned CoP and the polygon's edges.
+        mass: Mass [kg]; with it the controls give the contact force.
+
+    Raises:
+        ProblemError: A bad parameter (naming it), a contact point outside
+            the polygon shrunk by the margin, or a target height whose rest
+            stiffness g / z_f lies outside the stiffness bounds.
+    """
+
+    def __init__(
+        self,
+        contact: Contact,
+        target_height: float | Sequence[float],
+        lambda_min: float,
+        lambda_max: float,
+        nb_steps: int = 10,
+        gravity: float = DEFAULT_GRAVITY,
+        solver: str | None = None,
+        cop_gain: float | str = 2.0,
+        rest_tolerance: float = DEFAULT_REST_TOLERANCE,
+        warm_start: bool = False,
+        max_cop_gain: float = 2.0,
+        cop_margin: float = 0.0,
+        mass: float | None = None,
+    ) -> None:
+        super().__init__(
+            contact, target_height, lambda_min, lambda_max, nb_steps, gravity, solver, rest_tolerance,
+            cop_margin, mass,
+        )
+        self.adaptive = isinstance(cop_gain, str) and cop_gain == "adaptive"
+        if self.adaptive:
+            self.cop_gain = _gain("max_cop_gain", max_cop_gain)
+            nb_gains = ADAPTIVE_GAIN_COUNT
+        else:
+            if isinstance(cop_gain, str):
+                raise ProblemError("cop_gain", cop_gain, "must be a finite number > 1 or 'adaptive'")
+            self.cop_gain = _gain("cop_gain", cop_gain)
+            nb_gains = 1
+        self.warm_start = check.boolean("warm_start", warm_start)
+        self._gains = tuple(
+            self.cop_gain if i == 0 else 1.0 + (self.cop_gain - 1.0) * ADAPTIVE_GAIN_RATIO**i
+            for i in range(nb_gains)
+        )
+        A_world, b = contact.horizontal_halfspace()
+        self._A_world = np.ascontiguousarray(A_world)
+        self._b = np.ascontiguousarray(b - self.cop_margin)
+        self._A_world.setflags(write=False)
+        self._b.setflags(write=False)  # read-only, as in the compiled cycle's warm-up
+        z_lo, z_hi = self.problem_limits.target_height_range
+        self._spec = cycle_spec(
+            contact.position, contact.normal, self.lambda_min, self.lambda_max, self.gravity, z_lo, z_hi,
+            self.rest_tolerance, self.cop_gain, ADAPTIVE_GAIN_RATIO, nb_gains,
+        )
+        self._grid = self.problem_limits.grid
+        self._cycle = self.backend.cycle3d()
+        if self.warm_start and not self.backend.supports_warm_start:
+            warnings.warn(f"solver {self.backend.name!r} does not use a warm start; warm_start ignored",
+                          RuntimeWarning, stacklevel=2)
+        self._local = threading.local()
+
+    # The control cycle --------------------------------------------------------
+
+    def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
+        """Controls for the measured CoM position [m] and velocity [m/s] (world frame).
+
+        Raises:
+            StateError: A state that is not two finite 3-vectors, or a CoM not
+                above the contact surface.
+            NoSolutionFound: The capture problem is infeasible (for every gain
+                tried); the message says which bound failed and what would help.
+        """
+        if self._cycle is None:
+            return self.compute_reference(com, comd)
+        c = com
+        if type(c) is not np.ndarray or c.dtype != np.float64 or c.shape != (3,) or not c.flags.c_contiguous:
+            c = check.vector3("com", com)
+        v = comd
+        if type(v) is not np.ndarray or v.dtype != np.float64 or v.shape != (3,) or not v.flags.c_contiguous:
+            v = check.vector3("comd", comd)
+        out = np.empty(2 * self.nb_steps + 1)
+        warm = self._warm()
+        start = time.perf_counter()
+        cycle = CycleResult._make(self._cycle(c, v, self._spec, self._A_world, self._b, self._grid, warm, out))
+        elapsed = time.perf_counter() - start
+        code = cycle.code
+        if code in _FOUND:
+            if self.warm_start:
+                self._local.previous = out[: self.nb_steps + 1]
+            return Controls._from_cycle(self, cycle, out, False, elapsed)
+        if code == Code.AT_REST:
+            return Controls._from_cycle(self, cycle, None, True)
+        self._forget()
+        if code == Code.STATE_NOT_FINITE:
+            check.vector3("com", com)
+            check.vector3("comd", comd)
+        if code == Code.BELOW_SURFACE:
+            raise StateError(
+                "com", c.tolist(), f"CoM must be above the contact surface (z_bar = {cycle.init_zbar:.4g} m)"
+            )
+        problem = self._cycle_problem(cycle)
+        raise NoSolutionFound(problem, self._cycle_solution(problem, cycle, None, elapsed))
+
+    def _warm(self) -> NDArray[np.float64]:
+        if self.warm_start:
+            previous = getattr(self._local, "previous", None)
+            if previous is not None:
+                return previous
+        return _EMPTY
+
+    def _forget(self) -> None:
+        if self.warm_start:
+            self._local.previous = None
+
+    def reset(self) -> None:
+        """Forget the warm start of the previous cycle (this thread's)."""
+        self._forget()
+
+    def _cycle_problem(self, cycle: CycleResult) -> CaptureProblem:
+        """The capture problem a compiled cycle solved (built on demand)."""
+        return self.problem_limits.problem(cycle.init_zbar, cycle.init_zbar_deriv, cycle.omega_min, cycle.omega_max)
+
+    def _cycle_solution(
+        self, problem: CaptureProblem, cycle: CycleResult, plan: NDArray[np.float64] | None, elapsed: float = 0.0
+    ) -> CaptureSolution:
+        """The solution of a compiled cycle (built on demand)."""
+        status, message = STATUS_OF_CODE[cycle.code]
+        n = self.nb_steps
+        return CaptureSolution._from_kernel(
+            problem, status, message, self.backend.name,
+            None if plan is None else plan[: n + 1], None if plan is None else plan[n + 1 :],
+            elapsed, cycle.iterations, cycle.cost, cycle.omega_i, cycle.lambda_i,
+        )
+
+    # Reference path (any backend) ---------------------------------------------
+
+    def omega_bounds(
+        self,
+        cbar: ArrayLike,
+        cbar_deriv: ArrayLike,
+        frame: ArrayLike,
+        cop_gain: float | None = None,
+    ) -> tuple[float, float]:
+        r"""Bounds on :math:`\omega_i` from Eq. (43) (:func:`vhip.model.frame.omega_bounds`).
+
+        Args:
+            cbar: :math:`\bar{\mathbf{c}}_i` in the frame of Fig. 1 [m].
+            cbar_deriv: :math:`\dot{\bar{\mathbf{c}}}_i` [m/s].
+            frame: Rows of the frame (only :math:`\mathbf{e}_x` is read).
+            cop_gain: Gain k (default the stabilizer's).
+
+        Returns:
+            ``(omega_min, omega_max)``; empty when ``omega_min > omega_max``.
+        """
+        cb = check.vector("cbar", cbar, 2, error=ProblemError)
+        cd = check.vector("cbar_deriv", cbar_deriv, 2, error=ProblemError)
+        fr = check.array("frame", frame, (3, 3))
+        k = self.cop_gain if cop_gain is None else _gain("cop_gain", cop_gain)
+        return omega_bounds(self._A_world, self._b, fr[0, 0], fr[0, 1], cb[0], cb[1], cd[0], cd[1], k,
+                            math.sqrt(self.lambda_max))
+
+    def compute_reference(self, com: ArrayLike, comd: ArrayLike) -> Controls:
+        """:meth:`compute` step by step from Python, with any backend (same maths, same controls)."""
+        c = check.vector3("com", com)
+        v = check.vector3("comd", comd)
+        o = self.contact.position
+        n = self.contact.normal
+        rx, ry, rz = (float(x) for x in c - o)
+        vx, vy, vz = (float(x) for x in v)
+        zbar = height_above_surface(rx, ry, rz, n[0], n[1], n[2])
+        if not zbar > 0.0:
+            raise StateError("com", c.tolist(), f"CoM must be above the contact surface (z_bar = {zbar:.4g} m)")
+        ex0, ex1 = horizontal_axis(rx, ry, vx, vy, self.rest_tolerance)
+        z_lo, z_hi = self.target_height_range
+        if is_at_rest(rx, ry, rz, vx, vy, vz, z_lo, z_hi, self.rest_tolerance):
+            lam = self._rest_lambda(rz)
+            return Controls(cop=o, lambda_i=lam, omega_i=math.sqrt(lam), com=c, contact=self.contact,
+                            gravity=self.gravity, mass=self.mass, at_rest=True, e_x=(ex0, ex1))
+        zbar_d = height_above_surface(vx, vy, vz, n[0], n[1], n[2])
+        cx, cy = to_frame(ex0, ex1, rx, ry)
+        cvx, cvy = to_frame(ex0, ex1, vx, vy)
+        cap = math.sqrt(self.lambda_max)
+        warm = self._warm() if self.backend.supports_warm_start and self.warm_start else None
+        if warm is not None and warm.size == 0:
+            warm = None
+        for gain in self._gains:
+            w_min, w_max = omega_bounds(self._A_world, self._b, ex0, ex1, cx, cy, cvx, cvy, gain, cap)
+            problem = self.problem_limits.problem(zbar, zbar_d, w_min, w_max)
+            solution = self.backend.solve(problem, warm)
+            if solution.found:
+                break
+        if not solution.found:
+            self._forget()
+            raise NoSolutionFound(problem, solution)
+        if self.warm_start:
+            self._local.previous = solution.phi
+        omega = solution.omega_i
+        hx, hy = from_frame(ex0, ex1, gain * (cx + cvx / omega), gain * (cy + cvy / omega))
+        hz = lift_onto_plane(hx, hy, n[0], n[1], n[2])
+        return Controls(
+            cop=o + np.array([hx, hy, hz]),
+            lambda_i=solution.lambda_i,
+            omega_i=omega,
+            com=c,
+            contact=self.contact,
+            gravity=self.gravity,
+            mass=self.mass,
+            cop_gain=gain,
+            problem=problem,
+            solution=solution,
+            e_x=(ex0, ex1),
+        )
+
+
+__all__ = ["ADAPTIVE_GAIN_COUNT", "ADAPTIVE_GAIN_RATIO", "Stabilizer3D"]

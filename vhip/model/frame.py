@@ -1,0 +1,190 @@
+r"""The frame of Fig. 1 and the quantities expressed in it, each written once.
+
+Compiled (numba) functions, callable from Python and from other kernels:
+
+* :func:`height_above_surface`: :math:`\bar{z} = (\mathbf{c} \cdot
+  \mathbf{n}) / (\mathbf{e}_z \cdot \mathbf{n})`, Eq. (7), and likewise its rate;
+* :func:`horizontal_axis`: :math:`\mathbf{e}_x`, the horizontal unit vector
+  from the CoM towards the contact point :math:`\mathbf{r}_f` (reading notes:
+  along the horizontal velocity when the CoM is right above :math:`\mathbf{r}_f`);
+* :func:`to_frame` / :func:`from_frame`: horizontal coordinates in
+  :math:`(\mathbf{e}_x, \mathbf{e}_y)`, with :math:`\mathbf{e}_y =
+  \mathbf{e}_z \times \mathbf{e}_x`;
+* :func:`lift_onto_plane`: the vertical offset that puts a horizontal CoP
+  offset on the (tilted) contact plane;
+* :func:`omega_bounds`: the bounds on :math:`\omega_i` of Eq. (43);
+* :func:`is_at_rest`: the rest test of the stabilizers.
+
+Positions are relative to the contact point :math:`\mathbf{r}_f` (the
+frame's origin); ``n`` is the unit contact normal in the world frame.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import jit, warmup
+
+EMPTY_OMEGA_FACTOR = 2.0
+r"""An omega range made empty by a row with a zero factor and a positive right-hand side is
+returned as :math:`[2 \omega_{cap}, \omega_{cap}]`: the lower bound beyond the cap."""
+
+
+@jit
+def height_above_surface(rx: float, ry: float, rz: float, nx: float, ny: float, nz: float) -> float:
+    r"""Eq. (7): :math:`\bar{z} = (\mathbf{r} \cdot \mathbf{n}) / n_z` [m] for ``r`` relative to the contact point.
+
+    The same formula gives :math:`\dot{\bar{z}}` [m/s] from the CoM velocity.
+    """
+    return (rx * nx + ry * ny + rz * nz) / nz
+
+
+@jit
+def horizontal_axis(rx: float, ry: float, vx: float, vy: float, tolerance: float) -> tuple[float, float]:
+    r"""Components (x, y) of :math:`\mathbf{e}_x` in the world frame.
+
+    Args:
+        rx, ry: Horizontal CoM position relative to the contact point [m].
+        vx, vy: Horizontal CoM velocity [m/s].
+        tolerance: Horizontal distance [m] under which the CoM counts as
+            right above the contact point; :math:`\mathbf{e}_x` is then along
+            the horizontal velocity (Problem 2 is invariant by rotation about
+            :math:`\mathbf{e}_z`), or the world x-axis when it is zero too.
+    """
+    dist = math.hypot(rx, ry)
+    if dist > tolerance:
+        return -rx / dist, -ry / dist
+    speed = math.hypot(vx, vy)
+    if speed > 0.0:
+        return vx / speed, vy / speed
+    return 1.0, 0.0
+
+
+@jit
+def to_frame(ex0: float, ex1: float, ux: float, uy: float) -> tuple[float, float]:
+    r"""Coordinates :math:`(\mathbf{u} \cdot \mathbf{e}_x, \mathbf{u} \cdot \mathbf{e}_y)` of a horizontal vector."""
+    return ux * ex0 + uy * ex1, -ux * ex1 + uy * ex0
+
+
+@jit
+def from_frame(ex0: float, ex1: float, px: float, py: float) -> tuple[float, float]:
+    r"""World components (x, y) of :math:`p_x \mathbf{e}_x + p_y \mathbf{e}_y`."""
+    return px * ex0 - py * ex1, px * ex1 + py * ex0
+
+
+@jit
+def lift_onto_plane(hx: float, hy: float, nx: float, ny: float, nz: float) -> float:
+    r"""Height [m] that puts the horizontal offset :math:`(h_x, h_y)` from the contact point on its plane.
+
+    :math:`h_z = -(h_x n_x + h_y n_y) / n_z`, so that :math:`(h_x, h_y, h_z) \cdot \mathbf{n} = 0`.
+    """
+    return -(hx * nx + hy * ny) / nz
+
+
+@jit
+def tighten_omega_range(
+    factor: float, rhs: float, w_min: float, w_max: float, cap: float
+) -> tuple[float, float]:
+    r"""Apply one inequality :math:`a\, \omega_i \geq d` to the range :math:`[\omega_{\min}, \omega_{\max}]`.
+
+    A positive factor gives a lower bound, a negative one an upper bound; a
+    zero factor gives no bound but empties the range when :math:`d > 0`
+    (see :data:`EMPTY_OMEGA_FACTOR`).
+    """
+    if factor > 0.0:
+        w_min = max(w_min, rhs / factor)
+    elif factor < 0.0:
+        w_max = min(w_max, rhs / factor)
+    elif rhs > 0.0:
+        w_min = max(w_min, EMPTY_OMEGA_FACTOR * cap)
+    return w_min, w_max
+
+
+@jit
+def omega_bounds(
+    A: np.ndarray,
+    b: np.ndarray,
+    ex0: float,
+    ex1: float,
+    cx: float,
+    cy: float,
+    vx: float,
+    vy: float,
+    gain: float,
+    cap: float,
+) -> tuple[float, float]:
+    r"""Bounds on :math:`\omega_i` from Eq. (43), one row per polygon edge.
+
+    Each row :math:`(\mathbf{b}/k - A \bar{\mathbf{c}}_i)_r\, \omega_i \geq (A
+    \dot{\bar{\mathbf{c}}}_i)_r` (the CoP strategy (42) keeps the initial CoP
+    :math:`k (\bar{\mathbf{c}}_i + \dot{\bar{\mathbf{c}}}_i / \omega_i)` in the
+    polygon) bounds :math:`\omega_i` from below (positive factor) or above
+    (negative factor), see :func:`tighten_omega_range`.
+
+    Args:
+        A: Polygon rows in world-horizontal CoP coordinates (k x 2), the
+            vertical projection of the contact polygon (``Contact.horizontal_halfspace()``).
+        b: Right-hand sides [m] (already reduced by any CoP margin).
+        ex0, ex1: :math:`\mathbf{e}_x` in the world frame.
+        cx, cy: :math:`\bar{\mathbf{c}}_i` in the frame [m].
+        vx, vy: :math:`\dot{\bar{\mathbf{c}}}_i` in the frame [m/s].
+        gain: CoP gain :math:`k > 0` of Eq. (42) (k = 1: the CoP held at the capture point).
+        cap: Upper bound before the rows [s^-1], :math:`\sqrt{\lambda_{\max}}`.
+
+    Returns:
+        ``(omega_min, omega_max)`` [s^-1]; empty when ``omega_min > omega_max``
+        (a negative upper bound is returned as 0).
+    """
+    w_min = 0.0
+    w_max = cap
+    for r in range(A.shape[0]):
+        ax, ay = to_frame(ex0, ex1, A[r, 0], A[r, 1])
+        w_min, w_max = tighten_omega_range(b[r] / gain - (ax * cx + ay * cy), ax * vx + ay * vy, w_min, w_max, cap)
+    return w_min, max(w_max, 0.0)
+
+
+@jit
+def is_at_rest(
+    rx: float, ry: float, rz: float, vx: float, vy: float, vz: float, z_low: float, z_high: float, tol: float
+) -> bool:
+    """Whether the CoM is at rest: above the contact point, at a target height, not moving (within ``tol``).
+
+    Args:
+        rx, ry, rz: CoM relative to the contact point [m].
+        vx, vy, vz: CoM velocity [m/s].
+        z_low, z_high: Target height range [m] (equal for a fixed height).
+        tol: Distance [m] and speed [m/s] tolerance.
+    """
+    return (
+        math.hypot(rx, ry) <= tol
+        and z_low - tol <= rz <= z_high + tol
+        and math.sqrt(vx * vx + vy * vy + vz * vz) <= tol
+    )
+
+
+@warmup("frame of Fig. 1")
+def _warmup() -> None:
+    A = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+    b = np.full(4, 0.1)
+    height_above_surface(0.1, 0.0, 0.8, 0.0, 0.0, 1.0)
+    horizontal_axis(0.1, 0.0, 0.0, 0.0, 1e-6)
+    to_frame(1.0, 0.0, 0.1, 0.2)
+    from_frame(1.0, 0.0, 0.1, 0.2)
+    lift_onto_plane(0.1, 0.0, 0.0, 0.0, 1.0)
+    omega_bounds(A, b, 1.0, 0.0, -0.3, 0.0, 1.0, 0.0, 2.0, 4.4)
+    is_at_rest(0.0, 0.0, 0.8, 0.0, 0.0, 0.0, 0.8, 0.8, 1e-6)
+
+
+__all__ = [
+    "EMPTY_OMEGA_FACTOR",
+    "from_frame",
+    "height_above_surface",
+    "horizontal_axis",
+    "is_at_rest",
+    "lift_onto_plane",
+    "omega_bounds",
+    "tighten_omega_range",
+    "to_frame",
+]

@@ -1,0 +1,16 @@
+"""Layer 2, the problem: the boundedness condition, the capture problem, its polytope, statuses and solutions."""
+
+from .boundedness import MAX_NB_STEPS, uniform_grid
+from .capture_problem import CaptureProblem, ProblemLimits
+from .solution import CaptureSolution
+from .status import Code, SolutionStatus
+
+__all__ = [
+    "MAX_NB_STEPS",
+    "CaptureProblem",
+    "CaptureSolution",
+    "Code",
+    "ProblemLimits",
+    "SolutionStatus",
+    "uniform_grid",
+]

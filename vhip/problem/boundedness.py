@@ -1,0 +1,171 @@
+r"""Timeless boundedness condition and its discretisation (Sections II-III), each equation once.
+
+With :math:`s = e^{-\Omega(t)}` and :math:`\varphi(s) = s^2 \omega(s)^2`
+(Eq. (25)), a stiffness :math:`\lambda(s)` piecewise constant on the grid
+:math:`0 = s_0 < s_1 < \dots < s_N = 1` gives
+
+.. math::
+
+    \varphi_j = \sum_{k<j} \lambda_k \Delta_k, \qquad
+    \Delta_j = s_{j+1}^2 - s_j^2 \qquad (26)
+
+and the integral of the boundedness condition (17) in closed form:
+
+.. math::
+
+    \int_0^1 \frac{ds}{\omega(s)} = \sum_{j=0}^{N-1}
+    \frac{\Delta_j}{\sqrt{\varphi_{j+1}} + \sqrt{\varphi_j}} \qquad (30)
+
+The 3D condition (44) is :math:`h(\varphi) = 0` with
+
+.. math::
+
+    h(\varphi) = \sum_{j=0}^{N-1} \frac{\Delta_j}{\sqrt{\varphi_{j+1}} +
+    \sqrt{\varphi_j}} - \frac{\bar{z}_i}{g} \sqrt{\varphi_N}
+    - \frac{\dot{\bar{z}}_i}{g}
+
+convex in :math:`(\varphi_1, \dots, \varphi_N)` (Appendix A) and decreasing
+in each of them. Arrays ``phi`` hold :math:`\varphi_0 = 0, \dots, \varphi_N`
+(N + 1 values) [s^-2]; ``delta`` holds :math:`\Delta_0, \dots, \Delta_{N-1}`.
+
+The functions are compiled (numba) and callable from Python and from the
+solver kernels alike.
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._jit import jit, warmup
+
+MAX_NB_STEPS = 1000
+"""Largest grid size N accepted: solve time grows with N (about 40 us at N = 100 and
+0.3 ms at N = 1000 here), while the discretisation error of the verdict is already
+far below measurement noise at a few hundred steps."""
+
+
+@lru_cache(maxsize=64)
+def uniform_grid(nb_steps: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    r"""Grid :math:`s_j = j / N` and steps :math:`\Delta_j = s_{j+1}^2 - s_j^2` (Eq. 25).
+
+    Returns:
+        ``(s, delta)`` with N + 1 and N values; read-only arrays.
+    """
+    s = np.arange(nb_steps + 1, dtype=float) / nb_steps
+    delta = s[1:] ** 2 - s[:-1] ** 2
+    s.setflags(write=False)
+    delta.setflags(write=False)
+    return s, delta
+
+
+@lru_cache(maxsize=64)
+def packed_grid(nb_steps: int) -> NDArray[np.float64]:
+    """Rows ``s`` (N + 1 values) and ``delta`` (N values, then 0) in one read-only 2 x (N + 1) array.
+
+    The form the kernels take the grid in (one argument).
+    """
+    s, delta = uniform_grid(nb_steps)
+    grid = np.zeros((2, nb_steps + 1))
+    grid[0] = s
+    grid[1, :nb_steps] = delta
+    grid.setflags(write=False)
+    return grid
+
+
+@jit(inline="always")
+def boundedness_integral(phi: NDArray[np.float64], delta: NDArray[np.float64]) -> float:
+    r"""Closed form (30) of :math:`\int_0^1 ds / \omega(s)` [s]."""
+    total = 0.0
+    prev = 0.0 if phi[0] == 0.0 else math.sqrt(phi[0])
+    for j in range(delta.shape[0]):
+        cur = math.sqrt(phi[j + 1])
+        total += delta[j] / (cur + prev)
+        prev = cur
+    return total
+
+
+@jit(inline="always")
+def boundedness_residual_scaled(
+    phi: NDArray[np.float64], delta: NDArray[np.float64], zbar_over_g: float, zbar_deriv_over_g: float
+) -> float:
+    r"""Residual :math:`h(\varphi)` of Eq. (44) [s] with :math:`\bar{z}_i / g` [s^2] and :math:`\dot{\bar{z}}_i / g` [s]."""
+    return (
+        boundedness_integral(phi, delta)
+        - zbar_over_g * math.sqrt(phi[delta.shape[0]])
+        - zbar_deriv_over_g
+    )
+
+
+@jit
+def boundedness_residual(
+    phi: NDArray[np.float64], delta: NDArray[np.float64], zbar: float, zbar_deriv: float, gravity: float
+) -> float:
+    r"""Residual :math:`h(\varphi)` of the boundedness equality (44) [s]; zero when satisfied.
+
+    Args:
+        phi: :math:`\varphi_0 = 0, \dots, \varphi_N` [s^-2].
+        delta: :math:`\Delta_0, \dots, \Delta_{N-1}`.
+        zbar: :math:`\bar{z}_i` [m].
+        zbar_deriv: :math:`\dot{\bar{z}}_i` [m/s].
+        gravity: :math:`g` [m s^-2].
+    """
+    return boundedness_residual_scaled(phi, delta, zbar / gravity, zbar_deriv / gravity)
+
+
+@jit
+def lambdas_from_phi(phi: NDArray[np.float64], delta: NDArray[np.float64]) -> NDArray[np.float64]:
+    r"""Piecewise-constant stiffnesses :math:`\lambda_j = (\varphi_{j+1} - \varphi_j) / \Delta_j` [s^-2]."""
+    n = delta.shape[0]
+    out = np.empty(n)
+    for j in range(n):
+        out[j] = (phi[j + 1] - phi[j]) / delta[j]
+    return out
+
+
+@jit
+def phi_from_lambdas(lambdas: NDArray[np.float64], delta: NDArray[np.float64]) -> NDArray[np.float64]:
+    r""":math:`\varphi_0 = 0, \dots, \varphi_N` from the stiffnesses, Eq. (26) [s^-2]."""
+    n = delta.shape[0]
+    out = np.empty(n + 1)
+    out[0] = 0.0
+    for j in range(n):
+        out[j + 1] = out[j] + lambdas[j] * delta[j]
+    return out
+
+
+@jit
+def stiffness_variation_cost(phi: NDArray[np.float64], delta: NDArray[np.float64]) -> float:
+    r"""Cost (32): :math:`\sum_{j=1}^{N-1} (\lambda_j - \lambda_{j-1})^2` [s^-4]."""
+    total = 0.0
+    prev = (phi[1] - phi[0]) / delta[0]
+    for j in range(1, delta.shape[0]):
+        lam = (phi[j + 1] - phi[j]) / delta[j]
+        total += (lam - prev) ** 2
+        prev = lam
+    return total
+
+
+__all__ = [
+    "MAX_NB_STEPS",
+    "boundedness_integral",
+    "boundedness_residual",
+    "boundedness_residual_scaled",
+    "lambdas_from_phi",
+    "packed_grid",
+    "phi_from_lambdas",
+    "stiffness_variation_cost",
+    "uniform_grid",
+]
+
+
+@warmup("boundedness condition")
+def _warmup() -> None:
+    s, delta = uniform_grid(2)
+    phi = np.array([0.0, 1.0, 4.0])
+    boundedness_residual(phi, np.ascontiguousarray(delta), 0.8, 0.1, 9.81)
+    stiffness_variation_cost(phi, np.ascontiguousarray(delta))
+    phi_from_lambdas(lambdas_from_phi(phi, np.ascontiguousarray(delta)), np.ascontiguousarray(delta))

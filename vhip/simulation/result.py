@@ -1,0 +1,323 @@
+"""What a closed-loop run records: time series, pushes, and its metrics."""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..exceptions import RenderError
+from ..model.contact import Contact
+from .push import Push
+
+
+class RunMetrics(Mapping[str, Any]):
+    """Summary metrics of a run: a read-only mapping (JSON-friendly) with attribute access.
+
+    Keys: ``came_to_rest``, ``time_to_rest`` [s], ``first_time_at_rest`` [s],
+    ``rest_tolerance`` [m], ``rest_speed`` [m/s], ``cycles``, ``height_min``,
+    ``height_max``, ``height_variation`` [m], ``cop_margin`` [m] (None
+    without cycles), ``lambda_applied_min``, ``lambda_applied_max`` [s^-2]
+    (None without cycles), ``lambda_within_bounds``, ``solve_time_median``,
+    ``solve_time_mean`` [s] (None without solves), ``failure``, and with a
+    mass ``peak_force`` [N] and ``peak_friction`` (largest tangential over
+    normal force).
+    """
+
+    def __init__(self, values: dict[str, Any]) -> None:
+        self._values = values
+
+    def __getitem__(self, key: str) -> Any:
+        return self._values[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._values)
+
+    def __len__(self) -> int:
+        return len(self._values)
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self._values[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+    def __call__(self) -> dict[str, Any]:
+        """Deprecated: ``result.metrics`` is a property now; calling it returns a plain dict."""
+        warnings.warn(
+            "SimulationResult.metrics is a property: use result.metrics (not result.metrics())",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return dict(self._values)
+
+    def __repr__(self) -> str:
+        return f"RunMetrics({self._values!r})"
+
+
+@dataclass(repr=False)
+class SimulationResult:
+    """Time series and metrics of a closed-loop run.
+
+    Time series have one row per control cycle (states at its start, controls
+    applied over it); ``com`` and ``comd`` have one more row, the final state.
+
+    Attributes:
+        t: Cycle start times [s].
+        com: CoM positions [m].
+        comd: CoM velocities [m/s] (after any push at the cycle's start).
+        cop: CoPs [m] (world frame).
+        lambda_i: Stiffness applied in each cycle [s^-2].
+        omega_i: Initial damping of each cycle's plan [s^-1].
+        solve_time: Solver wall time per cycle [s] (0 at rest).
+        status: Controls' status per cycle (``"rest"`` at rest).
+        rest_point: CoM rest point above the final contact point [m].
+        rest_tolerance: Distance to the rest point counted as rest [m].
+        dt: Control period [s].
+        contact: The contact of the first cycle (see ``contacts``).
+        contacts: Every contact used, in order; ``contact_index[k]`` is cycle k's.
+        contact_index: Index in ``contacts`` of each cycle's contact.
+        pushes: The pushes applied.
+        lambda_bounds: Stiffness bounds of the controller [s^-2].
+        failure: Why the run stopped early (None if it did not).
+        wall_time: Wall time of the run [s].
+        rest_speed: Largest speed counted as rest [m/s].
+        rest_heights: Target height range above the final contact point [m].
+        mass: Controller's mass [kg] (None without).
+    """
+
+    t: NDArray[np.float64]
+    com: NDArray[np.float64]
+    comd: NDArray[np.float64]
+    cop: NDArray[np.float64]
+    lambda_i: NDArray[np.float64]
+    omega_i: NDArray[np.float64]
+    solve_time: NDArray[np.float64]
+    status: list[str]
+    rest_point: NDArray[np.float64]
+    rest_tolerance: float
+    dt: float
+    contact: Contact
+    contacts: list[Contact] = field(default_factory=list)
+    contact_index: NDArray[np.int64] = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    pushes: list[Push] = field(default_factory=list)
+    lambda_bounds: tuple[float, float] = (0.0, math.inf)
+    failure: str | None = None
+    wall_time: float = 0.0
+    rest_speed: float = math.inf
+    rest_heights: tuple[float, float] = (0.0, 0.0)
+    mass: float | None = None
+    gravity: float = 9.81
+
+    def __post_init__(self) -> None:
+        if not self.contacts:
+            self.contacts = [self.contact]
+        if len(self.contact_index) != len(self.t):
+            self.contact_index = np.zeros(len(self.t), dtype=np.int64)
+
+    def __repr__(self) -> str:
+        m = self.metrics
+        state = "came to rest" if m["came_to_rest"] else f"did not come to rest ({self.failure or 'time out'})"
+        return f"SimulationResult({len(self.t)} cycles of {self.dt:g} s, {state})"
+
+    # Deprecated names -------------------------------------------------------
+
+    @property
+    def lambda_(self) -> NDArray[np.float64]:
+        """Deprecated name of :attr:`lambda_i`."""
+        warnings.warn("SimulationResult.lambda_ is deprecated: use lambda_i", DeprecationWarning, stacklevel=2)
+        return self.lambda_i
+
+    @property
+    def omega(self) -> NDArray[np.float64]:
+        """Deprecated name of :attr:`omega_i`."""
+        warnings.warn("SimulationResult.omega is deprecated: use omega_i", DeprecationWarning, stacklevel=2)
+        return self.omega_i
+
+    # Derived quantities -----------------------------------------------------
+
+    @property
+    def final_contact(self) -> Contact:
+        """The contact of the last cycle (the one the CoM should rest on)."""
+        return self.contacts[int(self.contact_index[-1])] if len(self.contact_index) else self.contact
+
+    @property
+    def final_time(self) -> float:
+        """Time of the final state [s]."""
+        return float(self.t[-1] + self.dt) if len(self.t) else 0.0
+
+    @property
+    def distance_to_rest(self) -> NDArray[np.float64]:
+        """Distance of each state (including the final one) to the rest point [m].
+
+        With a target height range the rest points form a vertical segment
+        above the contact point, and this is the distance to that segment.
+        """
+        low, high = self.rest_heights
+        base = self.final_contact.position
+        delta = self.com - base
+        height = np.clip(delta[:, 2], low, high)
+        return np.sqrt(delta[:, 0] ** 2 + delta[:, 1] ** 2 + (delta[:, 2] - height) ** 2)
+
+    def _at_rest(self) -> NDArray[np.bool_]:
+        speeds = np.linalg.norm(self.comd, axis=1)
+        return (self.distance_to_rest <= self.rest_tolerance) & (speeds <= self.rest_speed)
+
+    @property
+    def time_to_rest(self) -> float | None:
+        """First time [s] after which the CoM stays at rest (within ``rest_tolerance``, slower than ``rest_speed``)."""
+        if self.failure is not None:
+            return None
+        far = np.nonzero(~self._at_rest())[0]
+        times = np.append(self.t, self.final_time)
+        if len(far) == 0:
+            return 0.0
+        last = far[-1]
+        return None if last == len(times) - 1 else float(times[last + 1])
+
+    @property
+    def first_time_at_rest(self) -> float | None:
+        """First time [s] the CoM was at rest, even if the run did not stay there (None if never)."""
+        near = np.nonzero(self._at_rest())[0]
+        times = np.append(self.t, self.final_time)
+        return float(times[near[0]]) if len(near) else None
+
+    @property
+    def came_to_rest(self) -> bool:
+        """Whether the run ended at rest without failure."""
+        return self.time_to_rest is not None
+
+    @property
+    def height_range(self) -> tuple[float, float]:
+        """Smallest and largest CoM height above the contact point [m] (per cycle's contact)."""
+        heights = self.com[:, 2] - self._contact_heights()
+        return float(heights.min()), float(heights.max())
+
+    def _contact_heights(self) -> NDArray[np.float64]:
+        base = np.array([c.position[2] for c in self.contacts])
+        index = np.append(self.contact_index, self.contact_index[-1] if len(self.contact_index) else 0)
+        return base[index]
+
+    @property
+    def cop_margins(self) -> NDArray[np.float64]:
+        """Distance of each cycle's CoP to its contact polygon's edges [m] (negative if outside)."""
+        out = np.empty(len(self.cop))
+        for k, (cop, i) in enumerate(zip(self.cop, self.contact_index, strict=True)):
+            out[k] = self.contacts[int(i)].margin(cop)
+        return out
+
+    @property
+    def cop_margin(self) -> float | None:
+        """Smallest distance of the CoPs to the polygon's edges [m] (None without cycles)."""
+        return float(np.min(self.cop_margins)) if len(self.cop) else None
+
+    @property
+    def lambda_range(self) -> tuple[float, float] | None:
+        """Smallest and largest stiffness applied [s^-2] (None without cycles)."""
+        if len(self.lambda_i) == 0:
+            return None
+        return float(self.lambda_i.min()), float(self.lambda_i.max())
+
+    @property
+    def contact_forces(self) -> NDArray[np.float64] | None:
+        """Contact force of each cycle at its start, m lambda (c - r) [N] (None without a mass)."""
+        if self.mass is None:
+            return None
+        return self.mass * self.lambda_i[:, None] * (self.com[:-1] - self.cop)
+
+    @property
+    def friction_ratios(self) -> NDArray[np.float64]:
+        """Tangential over normal component of c - r at each cycle's start (the friction it needs)."""
+        out = np.empty(len(self.cop))
+        for k, (cop, i) in enumerate(zip(self.cop, self.contact_index, strict=True)):
+            n = self.contacts[int(i)].normal
+            f = self.com[k] - cop
+            normal = float(f @ n)
+            tangential = math.sqrt(max(float(f @ f) - normal * normal, 0.0))
+            out[k] = tangential / normal if normal > 0 else math.inf
+        return out
+
+    @property
+    def metrics(self) -> RunMetrics:
+        """Summary metrics (see :class:`RunMetrics`)."""
+        z_lo, z_hi = self.height_range
+        lam = self.lambda_range
+        solved = self.solve_time[self.solve_time > 0]
+        values: dict[str, Any] = {
+            "came_to_rest": self.came_to_rest,
+            "time_to_rest": self.time_to_rest,
+            "first_time_at_rest": self.first_time_at_rest,
+            "rest_tolerance": self.rest_tolerance,
+            "rest_speed": self.rest_speed,
+            "cycles": len(self.t),
+            "height_min": z_lo,
+            "height_max": z_hi,
+            "height_variation": z_hi - z_lo,
+            "cop_margin": self.cop_margin,
+            "lambda_applied_min": None if lam is None else lam[0],
+            "lambda_applied_max": None if lam is None else lam[1],
+            "lambda_within_bounds": bool(
+                lam is None
+                or (lam[0] >= self.lambda_bounds[0] * (1 - 1e-9) and lam[1] <= self.lambda_bounds[1] * (1 + 1e-9))
+            ),
+            "solve_time_median": float(np.median(solved)) if len(solved) else None,
+            "solve_time_mean": float(np.mean(solved)) if len(solved) else None,
+            "peak_friction": float(np.max(self.friction_ratios)) if len(self.cop) else None,
+            "failure": self.failure,
+        }
+        forces = self.contact_forces
+        values["peak_force"] = float(np.max(np.linalg.norm(forces, axis=1))) if forces is not None and len(forces) else None
+        return RunMetrics(values)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Time series, contacts, pushes and metrics as a JSON-friendly dict."""
+        return {
+            "dt": self.dt,
+            "t": self.t.tolist(),
+            "com": self.com.tolist(),
+            "comd": self.comd.tolist(),
+            "cop": self.cop.tolist(),
+            "lambda_i": self.lambda_i.tolist(),
+            "omega_i": self.omega_i.tolist(),
+            "solve_time": self.solve_time.tolist(),
+            "status": self.status,
+            "rest_point": self.rest_point.tolist(),
+            "contact": {
+                "position": self.contact.position.tolist(),
+                "rotation": self.contact.rotation.tolist(),
+                "vertices": self.contact.vertices.tolist(),
+            },
+            "contacts": [
+                {
+                    "position": c.position.tolist(),
+                    "rotation": c.rotation.tolist(),
+                    "vertices": c.vertices.tolist(),
+                }
+                for c in self.contacts
+            ],
+            "contact_index": self.contact_index.tolist(),
+            "pushes": [{"time": p.time, "delta_velocity": list(p.delta_velocity)} for p in self.pushes],
+            "metrics": dict(self.metrics),
+        }
+
+    def save_json(self, path: str) -> str:
+        """Write :meth:`to_dict` to a JSON file; returns the path.
+
+        Raises:
+            RenderError: The file cannot be written.
+        """
+        try:
+            with open(path, "w", encoding="utf-8") as handle:
+                json.dump(self.to_dict(), handle, indent=1)
+        except OSError as exc:
+            raise RenderError(f"cannot write {path!r}: {exc.strerror or exc}") from None
+        return str(path)
+
+
+__all__ = ["RunMetrics", "SimulationResult"]

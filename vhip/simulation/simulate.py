@@ -1,0 +1,190 @@
+r"""Closed-loop simulation of a controller on the inverted pendulum.
+
+Controls are held constant over each control cycle of duration ``dt`` and
+the pendulum is integrated exactly in between (:func:`vhip.integrate`).
+Pushes are velocity impulses :math:`\Delta \dot{\mathbf{c}}` applied at
+given times, within a cycle if need be (the integration is split there).
+The controller may change contacts (a stepping controller): each cycle's
+contact is the one its controls name.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _validation as check
+from ..control.base import Controller
+from ..exceptions import NoSolutionFound, ProblemError, VHIPError
+from ..model.contact import Contact
+from ..model.pendulum import integrate_unchecked
+from .push import Push, as_push
+from .result import SimulationResult
+
+MAX_CYCLES = 200_000
+"""Default cap on the number of control cycles of one run (``duration / dt``), so that no call can run
+or allocate without bound (200,000 cycles take about 10 s and 50 MB)."""
+
+
+def simulate(
+    controller: Controller,
+    com: ArrayLike,
+    comd: ArrayLike,
+    dt: float = 0.03,
+    duration: float = 4.0,
+    pushes: Sequence[Push | Sequence[Any]] = (),
+    rest_tolerance: float = 2e-3,
+    stop_at_rest: bool = False,
+    rest_speed: float | None = None,
+    max_cycles: int = MAX_CYCLES,
+) -> SimulationResult:
+    """Run a controller in closed loop on the inverted pendulum.
+
+    Args:
+        controller: A :class:`vhip.control.Controller` (stabilizer or peer).
+        com: Initial CoM position [m].
+        comd: Initial CoM velocity [m/s].
+        dt: Control period [s] (the paper's simulations use 0.03 s).
+        duration: Simulated time [s].
+        pushes: Velocity impulses: :class:`Push` objects or ``(time, delta_velocity)`` pairs.
+        rest_tolerance: Distance to the rest point counted as rest [m].
+        stop_at_rest: Stop as soon as the CoM is at rest (the paper's
+            benchmark stops at 2 mm from the rest point).
+        rest_speed: Largest CoM speed [m/s] counted as rest; default
+            ``rest_tolerance * sqrt(g / z_f)``, the speed of a LIPM converging
+            from that distance (so that passing through the rest point fast
+            is not rest).
+        max_cycles: Largest ``duration / dt`` accepted.
+
+    Returns:
+        The time series and metrics. A controller error (no solution, bad
+        state) stops the run and is recorded in ``failure``; it is not raised.
+
+    Raises:
+        ProblemError: A bad argument (naming it), including a run longer
+            than ``max_cycles`` cycles.
+        StateError: A bad initial state.
+    """
+    if not isinstance(controller, Controller):
+        raise ProblemError("controller", controller, "must be a vhip.control.Controller (a stabilizer or a peer)")
+    dt = check.positive("dt", dt, unit="s")
+    duration = check.nonnegative("duration", duration, unit="s")
+    limit = check.integer("max_cycles", max_cycles, low=1, high=100_000_000)
+    nb_cycles = math.floor(duration / dt + 1e-9)
+    if nb_cycles > limit:
+        raise ProblemError(
+            "duration",
+            duration,
+            f"duration / dt = {duration:g} / {dt:g} = {nb_cycles:.3g} cycles exceeds max_cycles = {limit}: "
+            "lengthen dt, shorten the run, or raise max_cycles",
+        )
+    c = check.vector3("com", com)
+    v = check.vector3("comd", comd)
+    rest_tolerance = check.positive("rest_tolerance", rest_tolerance, unit="m")
+    stop_at_rest = check.boolean("stop_at_rest", stop_at_rest)
+    gravity = controller.gravity
+    heights = controller.target_height_range
+    if rest_speed is None:
+        rest_speed = rest_tolerance * math.sqrt(gravity / controller.target_height)
+    rest_speed = check.positive("rest_speed", rest_speed, unit="m/s")
+    applied = sorted((as_push(p) for p in pushes), key=lambda p: p.time)
+    pending = list(applied)
+    contacts: list[Contact] = [controller.contact]
+    ts: list[float] = []
+    coms = [c.copy()]
+    comds = [v.copy()]
+    cops: list[NDArray[np.float64]] = []
+    lambdas: list[float] = []
+    omegas: list[float] = []
+    solve_times: list[float] = []
+    statuses: list[str] = []
+    index: list[int] = []
+    failure = None
+    contact = controller.contact
+    start = time.perf_counter()
+    for k in range(nb_cycles):
+        t = k * dt
+        while pending and pending[0].time <= t:
+            v = v + np.asarray(pending.pop(0).delta_velocity)
+        comds[-1] = v.copy()
+        if stop_at_rest and _at_rest(c, v, contact, heights, rest_tolerance, rest_speed):
+            break
+        try:
+            controls = controller.compute(c, v)
+        except NoSolutionFound as exc:
+            failure = f"t={t:.3f} s: {exc}"
+            break
+        except VHIPError as exc:
+            failure = f"t={t:.3f} s: {type(exc).__name__}: {exc}"
+            break
+        if controls.contact is not contact:
+            contact = controls.contact
+            if contact not in contacts:
+                contacts.append(contact)
+        cop = np.array(controls.cop)
+        lam = controls.lambda_i
+        ts.append(t)
+        cops.append(cop)
+        lambdas.append(lam)
+        omegas.append(controls.omega_i)
+        solve_times.append(controls.solve_time)
+        statuses.append(controls.status)
+        index.append(contacts.index(contact))
+        t_now, t_end = t, t + dt
+        while pending and pending[0].time < t_end:
+            push = pending.pop(0)
+            c, v = integrate_unchecked(c, v, cop, lam, push.time - t_now, gravity)
+            v = v + np.asarray(push.delta_velocity)
+            t_now = push.time
+        c, v = integrate_unchecked(c, v, cop, lam, t_end - t_now, gravity)
+        coms.append(c.copy())
+        comds.append(v.copy())
+    wall = time.perf_counter() - start
+    return SimulationResult(
+        t=np.array(ts),
+        com=np.array(coms),
+        comd=np.array(comds),
+        cop=np.array(cops).reshape(-1, 3),
+        lambda_i=np.array(lambdas),
+        omega_i=np.array(omegas),
+        solve_time=np.array(solve_times),
+        status=statuses,
+        rest_point=contact.position + np.array([0.0, 0.0, controller.target_height]),
+        rest_tolerance=rest_tolerance,
+        dt=dt,
+        contact=contacts[0],
+        contacts=contacts,
+        contact_index=np.array(index, dtype=np.int64),
+        pushes=applied,
+        rest_speed=rest_speed,
+        rest_heights=(float(heights[0]), float(heights[1])),
+        lambda_bounds=(controller.lambda_min, controller.lambda_max),
+        failure=failure,
+        wall_time=wall,
+        mass=controller.mass,
+        gravity=gravity,
+    )
+
+
+def _at_rest(
+    c: NDArray[np.float64],
+    v: NDArray[np.float64],
+    contact: Contact,
+    heights: tuple[float, float],
+    tolerance: float,
+    speed: float,
+) -> bool:
+    """Whether the CoM is within ``tolerance`` of its rest segment and slower than ``speed``."""
+    if math.sqrt(float(v @ v)) > speed:
+        return False
+    rel = c - contact.position
+    gap = rel[2] - min(max(rel[2], heights[0]), heights[1])
+    return math.sqrt(rel[0] ** 2 + rel[1] ** 2 + gap**2) <= tolerance
+
+
+__all__ = ["MAX_CYCLES", "simulate"]
