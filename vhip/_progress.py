@@ -40,7 +40,7 @@ def progress(
         disable=not enabled,
         file=stream if stream is not None else sys.stderr,
         dynamic_ncols=True,
-        leave=False,
+        leave=True,
     )
 
 

@@ -152,7 +152,9 @@ def array(
     """
     raw = _numeric(field, value, error)
     arr = np.array(raw, dtype=np.float64, order="C")
-    if arr.ndim != len(shape) or any(w is not None and a != w for a, w in zip(arr.shape, shape, strict=False)):
+    if arr.ndim != len(shape) or any(
+        w is not None and a != w for a, w in zip(arr.shape, shape, strict=False)
+    ):
         want = " x ".join("n" if w is None else str(w) for w in shape) or "a scalar"
         raise error(field, value, f"must have shape {want}, got {arr.shape}")
     if finite and not np.all(np.isfinite(arr)):
@@ -166,7 +168,7 @@ def real_array(field: str, value: Any, *, error: Any = ProblemError) -> NDArray[
 
 
 def vector(field: str, value: Any, size: int = 3, *, error: Any = StateError) -> NDArray[np.float64]:
-    """A finite float64 vector of ``size`` entries (a copy); a column or a row (size x 1, 1 x size) is flattened."""
+    """A finite float64 vector of ``size`` entries (a copy); a column or a row of ``size`` is flattened."""
     if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (size,):
         if bool(np.isfinite(value).all()):
             return value.copy()

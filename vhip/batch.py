@@ -5,4 +5,4 @@ from .solvers.dedicated.batch import BatchSolution, solve_capture_problems
 
 moved(__name__, "vhip.solvers.dedicated.batch")
 
-__all__ = ['BatchSolution', 'solve_capture_problems']
+__all__ = ["BatchSolution", "solve_capture_problems"]

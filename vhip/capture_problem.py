@@ -5,4 +5,4 @@ from .problem.capture_problem import CaptureProblem
 
 moved(__name__, "vhip.problem.capture_problem")
 
-__all__ = ['CaptureProblem']
+__all__ = ["CaptureProblem"]

@@ -1,326 +1,41 @@
-"""What CoM height variation buys: vhip against capture-point controllers, measured.
+"""Deprecated: moved to :mod:`vhip.analysis.compare` (this alias is removed in vhip 0.3)."""
 
-``vhip compare`` runs every controller in closed loop (dt = 0.03 s, until at
-rest or 5 s) under the same stiffness bounds [0.1 g, 2 g] and foot
-(0.12 m x 0.06 m half-sizes), and writes:
+from ._deprecated import moved
+from .analysis.compare import (
+    LIPM,
+    METHODS,
+    OPEN_LOOP,
+    capture_map,
+    map_sizes,
+    open_loop_map,
+    push_sweep,
+    run,
+    shares,
+    stepping,
+)
 
-* the **stepping scenario** table: a CoM at 0.8 m moving at speed v towards a
-  flat contact 0.2 m or 0.35 m ahead; for each controller, the set of speeds
-  it brings to rest, as a share of the *physical limit* (speeds for which some
-  CoP held on the foot and some stiffness profile in the bounds stop the CoM,
-  Eqs. (23)-(24), free final height) and of the LIPM capture-point controller;
-* a **capture-region map** over (approach speed, CoM height) for the 0.35 m
-  step;
-* a **push-recovery sweep** on a tilted foot: pushes from rest by direction and
-  magnitude, with the success rate, time to rest and height excursion.
-"""
-
-from __future__ import annotations
-
-import json
-import math
-import os
-import time
-from collections.abc import Callable
-from typing import Any
-
-import numpy as np
-
-from .analysis import physical_limit_2d
-from .contact import Contact, rotation_from_rpy
-from .peers import CapturePointController, DCMController, KoolenController
-from .simulation import simulate
-from .stabilizers import Stabilizer2D, Stabilizer3D
-
-G = 9.81
-LAMBDA_MIN, LAMBDA_MAX = 0.1 * G, 2.0 * G
-FOOT = (0.12, 0.06)
-Z_F = 0.8
-HEIGHT_RANGE = (0.7, 0.9)
-
-#: name -> factory(contact) of the compared controllers
-METHODS: dict[str, Callable[[Contact], Any]] = {
-    "vhip 3D, adaptive k, z_f in [0.7, 0.9]": lambda c: Stabilizer3D(
-        c, HEIGHT_RANGE, LAMBDA_MIN, LAMBDA_MAX, gravity=G, cop_gain="adaptive"
-    ),
-    "vhip 3D, adaptive k": lambda c: Stabilizer3D(
-        c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G, cop_gain="adaptive"
-    ),
-    "vhip 3D, k = 2 (paper)": lambda c: Stabilizer3D(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),
-    "vhip 2D, Problem 1 (paper)": lambda c: Stabilizer2D(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),
-    "LIPM capture point, k = 2": lambda c: CapturePointController(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),
-    "DCM / VRP (Englsberger 2015)": lambda c: DCMController(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),
-    "height variation (Koolen 2016)": lambda c: KoolenController(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),
-}
-LIPM = "LIPM capture point, k = 2"
-OPEN_LOOP = "vhip 3D, k = 2: exact first-cycle verdict (batch)"
-
-
-def run(controller: Any, com: np.ndarray, comd: np.ndarray) -> dict[str, Any]:
-    """Closed-loop run; returns came_to_rest, time_to_rest and height excursion."""
-    result = simulate(controller, com, comd, dt=0.03, duration=5.0, stop_at_rest=True)
-    m = result.metrics()
-    return {
-        "rest": bool(m["came_to_rest"]),
-        "time": m["time_to_rest"],
-        "excursion": m["height_variation"],
-    }
-
-
-def stepping(distance: float, speeds: np.ndarray) -> dict[str, Any]:
-    """Speeds brought to rest by each method for a flat contact ``distance`` [m] ahead."""
-    contact = Contact([distance, 0.0, 0.0], shape=FOOT)
-    com = np.array([0.0, 0.0, Z_F])
-    physical = np.array(
-        [physical_limit_2d(v, distance, FOOT[0], Z_F, LAMBDA_MIN, LAMBDA_MAX, G) for v in speeds]
-    )
-    out: dict[str, Any] = {"distance": distance, "speeds": speeds.tolist(), "physical": physical.tolist()}
-    for name, factory in METHODS.items():
-        ok = np.array([run(factory(contact), com, np.array([v, 0.0, 0.0]))["rest"] for v in speeds])
-        out[name] = ok.tolist()
-    return out
-
-
-def shares(table: dict[str, Any]) -> dict[str, dict[str, float]]:
-    """Share of the physical limit's speeds (and of the LIPM's) that each method captures."""
-    physical = np.array(table["physical"])
-    speeds = np.array(table["speeds"])
-    lipm = np.array(table[LIPM])
-    result = {}
-    for name in METHODS:
-        ok = np.array(table[name])
-        result[name] = {
-            "of_physical": float(np.sum(ok & physical) / max(1, np.sum(physical))),
-            "of_lipm": float(np.sum(ok) / max(1, np.sum(lipm))),
-            "v_min": float(speeds[ok].min()) if ok.any() else math.nan,
-            "v_max": float(speeds[ok].max()) if ok.any() else math.nan,
-        }
-    result["physical limit"] = {
-        "of_physical": 1.0,
-        "of_lipm": float(np.sum(physical) / max(1, np.sum(lipm))),
-        "v_min": float(speeds[physical].min()),
-        "v_max": float(speeds[physical].max()),
-    }
-    return result
-
-
-def capture_map(distance: float, speeds: np.ndarray, heights: np.ndarray, methods: list[str]) -> dict:
-    """Which (speed, CoM height) states each method brings to rest (flat step ``distance`` ahead)."""
-    contact = Contact([distance, 0.0, 0.0], shape=FOOT)
-    maps: dict[str, Any] = {"speeds": speeds.tolist(), "heights": heights.tolist()}
-    maps["physical limit"] = [
-        [physical_limit_2d(v, distance, FOOT[0], z, LAMBDA_MIN, LAMBDA_MAX, G) for v in speeds]
-        for z in heights
-    ]
-    for name in methods:
-        maps[name] = [
-            [
-                run(METHODS[name](contact), np.array([0.0, 0.0, z]), np.array([v, 0.0, 0.0]))["rest"]
-                for v in speeds
-            ]
-            for z in heights
-        ]
-    return maps
-
-
-def open_loop_map(distance: float, speeds: np.ndarray, heights: np.ndarray, cop_gain: float = 2.0) -> list:
-    r"""Exact first-cycle capturability of the paper's 3D problem over the map, batch-solved.
-
-    For the flat foot aligned with the motion, Eq. (43) reduces to
-    :math:`\omega_i \in [v / (d + L/k), v / (d - L/k)]` (capped at
-    :math:`\sqrt{\lambda_{\max}}`); :func:`vhip.solve_capture_problems` then
-    decides every state of the grid at once.
-    """
-    from .batch import solve_capture_problems
-
-    v, z = np.meshgrid(speeds, heights)
-    reach = FOOT[0] / cop_gain
-    w_min = v / (distance + reach)
-    w_max = np.minimum(
-        np.where(distance > reach, v / max(distance - reach, 1e-12), np.inf), math.sqrt(LAMBDA_MAX)
-    )
-    batch = solve_capture_problems(
-        LAMBDA_MIN, LAMBDA_MAX, Z_F, z.ravel(), 0.0, w_min.ravel(), np.maximum(w_max, 0.0).ravel(), gravity=G
-    )
-    return batch.found.reshape(v.shape).tolist()
-
-
-def map_sizes(cmap: dict) -> dict[str, dict[str, float]]:
-    """Region size of each map relative to the physical limit's and to the LIPM's."""
-    physical = np.array(cmap["physical limit"])
-    lipm = np.array(cmap[LIPM])
-    sizes = {}
-    for name, grid in cmap.items():
-        if name in ("speeds", "heights"):
-            continue
-        g = np.array(grid)
-        sizes[name] = {
-            "of_physical": float(np.sum(g & physical) / max(1, physical.sum())),
-            "vs_lipm": float(g.sum() / max(1, lipm.sum())),
-        }
-    return sizes
-
-
-def push_sweep(directions: np.ndarray, magnitudes: np.ndarray) -> dict[str, Any]:
-    """Pushes from rest on a tilted foot: success rate, time to rest, height excursion per method."""
-    contact = Contact([0.0, 0.0, 0.0], rotation_from_rpy(-0.2, -0.15, 0.3), shape=FOOT)
-    com = contact.position + np.array([0.0, 0.0, Z_F])
-    out: dict[str, Any] = {"directions": directions.tolist(), "magnitudes": magnitudes.tolist()}
-    for name, factory in METHODS.items():
-        grid, times, excursions = [], [], []
-        for theta in directions:
-            row = []
-            for mag in magnitudes:
-                comd = mag * np.array([math.cos(theta), math.sin(theta), 0.0])
-                r = run(factory(contact), com, comd)
-                row.append(r["rest"])
-                if r["rest"] and mag > 0:
-                    times.append(r["time"])
-                    excursions.append(r["excursion"])
-            grid.append(row)
-        ok = np.array(grid)
-        out[name] = {
-            "grid": ok.tolist(),
-            "success_rate": float(ok.mean()),
-            "largest_push_all_directions": float(
-                max([m for j, m in enumerate(magnitudes) if ok[:, : j + 1].all()], default=0.0)
-            ),
-            "time_to_rest_median": float(np.median(times)) if times else None,
-            "height_excursion_median": float(np.median(excursions)) if excursions else None,
-        }
-    return out
-
-
-def _figure(stepping_tables: list[dict], cmap: dict, sweep: dict, path: str) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    names = [*METHODS, "physical limit"]
-    fig, axes = plt.subplots(1, 3, figsize=(17, 5.6), gridspec_kw={"width_ratios": [1.25, 1.0, 1.0]})
-    ax = axes[0]
-    colors = plt.cm.tab10(np.linspace(0, 1, 10))
-    for k, table in enumerate(stepping_tables):
-        speeds = np.array(table["speeds"])
-        for i, name in enumerate(names):
-            ok = np.array(table["physical"] if name == "physical limit" else table[name])
-            y = i + 0.2 * (2 * k - 1)
-            color = "black" if name == "physical limit" else colors[i]
-            ax.scatter(speeds[ok], np.full(ok.sum(), y), s=5, color=color, alpha=0.5 + 0.5 * k)
-            if ok.any():
-                ax.text(speeds[ok].max() + 0.03, y, f"{table['distance']:.2f} m", fontsize=6, va="center")
-    ax.set_yticks(range(len(names)))
-    ax.set_yticklabels(names, fontsize=8)
-    ax.invert_yaxis()
-    ax.set_xlabel("approach speed towards the contact [m/s]")
-    ax.set_title("Stepping: speeds brought to rest\n(contact 0.20 m or 0.35 m ahead, flat foot)")
-    ax.grid(True, axis="x", alpha=0.3)
-    ax = axes[1]
-    speeds, heights = np.array(cmap["speeds"]), np.array(cmap["heights"])
-    shown = [n for n in cmap if n not in ("speeds", "heights")]
-    for i, name in enumerate(shown):
-        grid = np.array(cmap[name], dtype=float)
-        if name == "physical limit":
-            color, style = "black", "solid"
-        elif name == OPEN_LOOP:
-            color, style = colors[list(METHODS).index("vhip 3D, k = 2 (paper)")], "dotted"
-        else:
-            color, style = colors[list(METHODS).index(name)], "solid"
-        ax.contour(speeds, heights, grid, levels=[0.5], colors=[color], linewidths=2.0 - 0.2 * i,
-                   linestyles=style)  # fmt: skip
-        ax.plot([], [], color=color, linestyle=style, label=name)
-    ax.set_xlabel("approach speed [m/s]")
-    ax.set_ylabel("initial CoM height [m]")
-    ax.set_title("Capture regions, contact 0.35 m ahead\n(inside each curve: brought to rest)")
-    ax.legend(fontsize=7, loc="lower left")
-    ax.grid(True, alpha=0.3)
-    ax = axes[2]
-    mags = np.array(sweep["magnitudes"])
-    for i, name in enumerate(METHODS):
-        rate = np.array(sweep[name]["grid"], dtype=float).mean(axis=0)
-        ax.plot(mags, 100 * rate, color=colors[i], label=name, marker=".")
-    ax.set_xlabel("push from rest [m/s]")
-    ax.set_ylabel("success rate over push directions [%]")
-    ax.set_title("Push recovery on a tilted foot")
-    ax.legend(fontsize=7)
-    ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    # one figure per panel too
-    stem, ext = os.path.splitext(path)
-    renderer = fig.canvas.get_renderer()
-    for ax, suffix in zip(axes, ("stepping", "map", "pushes"), strict=True):
-        box = ax.get_tightbbox(renderer).transformed(fig.dpi_scale_trans.inverted())
-        fig.savefig(f"{stem}_{suffix}{ext}", dpi=110, bbox_inches=box.expanded(1.02, 1.02))
-    plt.close(fig)
-
-
-def _markdown(stepping_tables: list[dict], sweep: dict) -> str:
-    steps = " | ".join(
-        f"step {t['distance']:.2f} m: speeds [m/s], share of physical limit, vs LIPM" for t in stepping_tables
-    )
-    pushes = "pushes: success, largest in all directions [m/s], time to rest [s], height excursion [cm]"
-    lines = [f"| controller | {steps} | {pushes} |"]
-    lines.append("| --- |" + " --- |" * (len(stepping_tables) + 1))
-    all_shares = [shares(t) for t in stepping_tables]
-    for name in [*METHODS, "physical limit"]:
-        cells = []
-        for s in all_shares:
-            r = s[name]
-            cells.append(
-                f"{r['v_min']:.2f}-{r['v_max']:.2f}, {100 * r['of_physical']:.0f}%, {r['of_lipm']:.2f}x"
-            )
-        if name in sweep:
-            p = sweep[name]
-            t = "-" if p["time_to_rest_median"] is None else f"{p['time_to_rest_median']:.2f}"
-            e = "-" if p["height_excursion_median"] is None else f"{100 * p['height_excursion_median']:.1f}"
-            cells.append(f"{100 * p['success_rate']:.0f}%, {p['largest_push_all_directions']:.2f}, {t}, {e}")
-        else:
-            cells.append("")
-        lines.append(f"| {name} | " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n"
-
-
-def _map_markdown(cmap: dict) -> str:
-    lines = [
-        "",
-        "| capture region, contact 0.35 m ahead (speed x height) | share of physical limit | size vs LIPM |",
-        "| --- | --- | --- |",
-    ]
-    for name, s in map_sizes(cmap).items():
-        lines.append(f"| {name} | {100 * s['of_physical']:.0f}% | {s['vs_lipm']:.2f}x |")
-    return "\n".join(lines) + "\n"
+moved(__name__, "vhip.analysis.compare")
 
 
 def run_compare(out_dir: str = ".", quick: bool = False) -> int:
-    """Run the comparison; write ``compare.md``, ``compare.json`` and ``compare.png`` in ``out_dir``."""
-    os.makedirs(out_dir, exist_ok=True)
-    t0 = time.perf_counter()
-    step = 0.05 if quick else 0.01
-    speeds = np.round(np.arange(0.05, 2.6, step), 4)
-    tables = [stepping(d, speeds) for d in (0.2, 0.35)]
-    map_speeds = np.round(np.arange(0.3, 2.5, 0.1 if quick else 0.04), 4)
-    map_heights = np.round(np.linspace(0.6, 1.0, 5 if quick else 17), 4)
-    shown = [
-        "vhip 3D, adaptive k, z_f in [0.7, 0.9]",
-        "vhip 3D, k = 2 (paper)",
-        LIPM,
-        "vhip 2D, Problem 1 (paper)",
-    ]
-    cmap = capture_map(0.35, map_speeds, map_heights, shown)
-    cmap[OPEN_LOOP] = open_loop_map(0.35, map_speeds, map_heights)
-    directions = np.linspace(0, 2 * math.pi, 4 if quick else 12, endpoint=False)
-    magnitudes = np.round(np.arange(0.05, 0.8 if quick else 0.85, 0.15 if quick else 0.05), 4)
-    sweep = push_sweep(directions, magnitudes)
-    table = _markdown(tables, sweep) + _map_markdown(cmap)
-    results = {"stepping": tables, "shares": [shares(t) for t in tables], "map": cmap, "sweep": sweep,
-               "seconds": time.perf_counter() - t0}  # fmt: skip
-    with open(os.path.join(out_dir, "compare.json"), "w", encoding="utf-8") as handle:
-        json.dump(results, handle)
-    with open(os.path.join(out_dir, "compare.md"), "w", encoding="utf-8") as handle:
-        handle.write(table)
-    _figure(tables, cmap, sweep, os.path.join(out_dir, "compare.png"))
-    print(table, end="")
-    print(f"wrote {out_dir}/compare.md, compare.json, compare*.png in {results['seconds']:.0f} s")
-    return 0
+    """Deprecated: ``vhip compare`` (:mod:`vhip.cli.compare`)."""
+    import argparse
+
+    from .cli.compare import run as run_cli
+
+    return run_cli(argparse.Namespace(out=out_dir, quick=quick))
+
+
+__all__ = [
+    "LIPM",
+    "METHODS",
+    "OPEN_LOOP",
+    "capture_map",
+    "map_sizes",
+    "open_loop_map",
+    "push_sweep",
+    "run",
+    "run_compare",
+    "shares",
+    "stepping",
+]

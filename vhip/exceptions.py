@@ -111,7 +111,7 @@ class MissingDependency(VHIPError, ImportError):
     def __init__(self, package: str, extra: str, detail: str = "") -> None:
         self.package = package
         self.extra = extra
-        msg = f"this needs the package {package!r}: pip install \"vhip[{extra}]\""
+        msg = f'this needs the package {package!r}: pip install "vhip[{extra}]"'
         if detail:
             msg += f" ({detail})"
         super().__init__(msg)

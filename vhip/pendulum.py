@@ -5,4 +5,4 @@ from .model.pendulum import DEFAULT_GRAVITY, InvertedPendulum, integrate
 
 moved(__name__, "vhip.model.pendulum")
 
-__all__ = ['DEFAULT_GRAVITY', 'InvertedPendulum', 'integrate']
+__all__ = ["DEFAULT_GRAVITY", "InvertedPendulum", "integrate"]

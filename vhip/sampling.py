@@ -5,4 +5,4 @@ from .scenarios.sampling import FOOT_HALF_SIZES, SampledState, sagittal_speed, s
 
 moved(__name__, "vhip.scenarios.sampling")
 
-__all__ = ['FOOT_HALF_SIZES', 'SampledState', 'sagittal_speed', 'sample_state']
+__all__ = ["FOOT_HALF_SIZES", "SampledState", "sagittal_speed", "sample_state"]

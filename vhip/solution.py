@@ -5,4 +5,4 @@ from .problem.solution import CaptureSolution
 
 moved(__name__, "vhip.problem.solution")
 
-__all__ = ['CaptureSolution']
+__all__ = ["CaptureSolution"]

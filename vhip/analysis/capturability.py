@@ -72,8 +72,13 @@ def problem_is_feasible(problem: CaptureProblem) -> bool:
     n = problem.nb_steps
     g = problem.gravity
     code = verdict(
-        np.ascontiguousarray(problem.delta), lo, hi, problem.init_zbar / g, problem.init_zbar_deriv / g,
-        np.empty(n + 1), np.empty(n + 1),
+        np.ascontiguousarray(problem.delta),
+        lo,
+        hi,
+        problem.init_zbar / g,
+        problem.init_zbar_deriv / g,
+        np.empty(n + 1),
+        np.empty(n + 1),
     )
     return code == Code.FEASIBLE_VERDICT
 

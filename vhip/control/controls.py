@@ -10,7 +10,6 @@ m (\ddot{\mathbf{c}} - \mathbf{g})`.
 
 from __future__ import annotations
 
-import math
 import warnings
 from typing import Any
 
@@ -24,7 +23,7 @@ from ..problem.status import STATUS_OF_CODE
 
 
 def frame_rows(e_x0: float, e_x1: float) -> NDArray[np.float64]:
-    r"""Rows :math:`\mathbf{e}_x, \mathbf{e}_y, \mathbf{e}_z` of the frame of Fig. 1 from :math:`\mathbf{e}_x`."""
+    r"""Rows :math:`\mathbf{e}_x, \mathbf{e}_y, \mathbf{e}_z` of Fig. 1 from :math:`\mathbf{e}_x`."""
     return np.array([[e_x0, e_x1, 0.0], [-e_x1, e_x0, 0.0], [0.0, 0.0, 1.0]])
 
 

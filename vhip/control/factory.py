@@ -22,7 +22,7 @@ def make_stabilizer(
     cop_gain: float | str = 2.0,
     **kwargs: Any,
 ) -> Stabilizer2D | Stabilizer3D:
-    """``Stabilizer3D`` (``kind="3d"``, with ``cop_gain``) or ``Stabilizer2D`` (``"2d"``; ``cop_gain`` unused)."""
+    """``Stabilizer3D`` (``kind="3d"``, with ``cop_gain``) or ``Stabilizer2D`` (``"2d"``, no CoP gain)."""
     if kind == "3d":
         return Stabilizer3D(contact, target_height, lambda_min, lambda_max, cop_gain=cop_gain, **kwargs)
     if kind == "2d":

@@ -61,7 +61,16 @@ class Stabilizer2D(StabilizerBase):
         mass: float | None = None,
     ) -> None:
         super().__init__(
-            contact, target_height, lambda_min, lambda_max, nb_steps, gravity, solver, rest_tolerance, 0.0, mass
+            contact,
+            target_height,
+            lambda_min,
+            lambda_max,
+            nb_steps,
+            gravity,
+            solver,
+            rest_tolerance,
+            0.0,
+            mass,
         )
         self.planar_tolerance = check.real("planar_tolerance", planar_tolerance, low=0.0, unit="m/s")
 
@@ -85,11 +94,20 @@ class Stabilizer2D(StabilizerBase):
         tol = self.rest_tolerance
         if dist <= tol and math.sqrt(vx * vx + vy * vy + vz * vz) <= tol:
             lam = self._rest_lambda(rz)  # still, above the contact point: hold the height
-            return Controls(cop=o, lambda_i=lam, omega_i=math.sqrt(lam), com=c, contact=self.contact,
-                            gravity=self.gravity, mass=self.mass, at_rest=True)
+            return Controls(
+                cop=o,
+                lambda_i=lam,
+                omega_i=math.sqrt(lam),
+                com=c,
+                contact=self.contact,
+                gravity=self.gravity,
+                mass=self.mass,
+                at_rest=True,
+            )
         if dist <= 1e-12 * max(1.0, rz):
             raise StateError(
-                "com", c.tolist(),
+                "com",
+                c.tolist(),
                 "Problem 1 needs the CoM away from the contact point (omega_i = -xdot / x); "
                 "Stabilizer3D handles a push from right above it",
             )
@@ -97,13 +115,16 @@ class Stabilizer2D(StabilizerBase):
         xd, yd = to_frame(ex0, ex1, vx, vy)
         if abs(yd) > self.planar_tolerance:
             raise StateError(
-                "comd", v.tolist(),
+                "comd",
+                v.tolist(),
                 f"lateral velocity {yd:.3g} m/s exceeds planar_tolerance {self.planar_tolerance:g}: "
                 "Problem 1 is sagittal; use Stabilizer3D",
             )
         omega_i = xd / dist  # (19) with x = -dist
         if not omega_i > 0.0:
-            raise StateError("comd", v.tolist(), "CoM is not moving towards the contact (Problem 1 needs xdot > 0)")
+            raise StateError(
+                "comd", v.tolist(), "CoM is not moving towards the contact (Problem 1 needs xdot > 0)"
+            )
         problem = self.problem_limits.problem(rz, vz, omega_i, omega_i)
         solution = self.backend.solve(problem)
         if not solution.found:

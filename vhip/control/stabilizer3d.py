@@ -42,7 +42,7 @@ from ..model.frame import (
 )
 from ..problem.capture_problem import CaptureProblem
 from ..problem.solution import CaptureSolution
-from ..problem.status import STATUS_OF_CODE, Code, is_found
+from ..problem.status import FOUND_CODES, STATUS_OF_CODE, Code
 from ..solvers.dedicated.cycle3d import CycleResult, cycle_spec
 from .controls import Controls
 from .stabilizer import DEFAULT_REST_TOLERANCE, StabilizerBase
@@ -54,7 +54,6 @@ ADAPTIVE_GAIN_COUNT = 24
 """Number of gains of the adaptive grid (down to about 1.0003 for k_max = 2)."""
 
 _EMPTY = np.empty(0)  # writable (size 0): the compiled cycle sees one signature
-_FOUND = (Code.OPTIMAL, Code.FEASIBLE)
 
 
 def _gain(field: str, value: Any) -> float:
@@ -114,8 +113,16 @@ class Stabilizer3D(StabilizerBase):
         mass: float | None = None,
     ) -> None:
         super().__init__(
-            contact, target_height, lambda_min, lambda_max, nb_steps, gravity, solver, rest_tolerance,
-            cop_margin, mass,
+            contact,
+            target_height,
+            lambda_min,
+            lambda_max,
+            nb_steps,
+            gravity,
+            solver,
+            rest_tolerance,
+            cop_margin,
+            mass,
         )
         self.adaptive = isinstance(cop_gain, str) and cop_gain == "adaptive"
         if self.adaptive:
@@ -138,14 +145,26 @@ class Stabilizer3D(StabilizerBase):
         self._b.setflags(write=False)  # read-only, as in the compiled cycle's warm-up
         z_lo, z_hi = self.problem_limits.target_height_range
         self._spec = cycle_spec(
-            contact.position, contact.normal, self.lambda_min, self.lambda_max, self.gravity, z_lo, z_hi,
-            self.rest_tolerance, self.cop_gain, ADAPTIVE_GAIN_RATIO, nb_gains,
+            contact.position,
+            contact.normal,
+            self.lambda_min,
+            self.lambda_max,
+            self.gravity,
+            z_lo,
+            z_hi,
+            self.rest_tolerance,
+            self.cop_gain,
+            ADAPTIVE_GAIN_RATIO,
+            nb_gains,
         )
         self._grid = self.problem_limits.grid
         self._cycle = self.backend.cycle3d()
         if self.warm_start and not self.backend.supports_warm_start:
-            warnings.warn(f"solver {self.backend.name!r} does not use a warm start; warm_start ignored",
-                          RuntimeWarning, stacklevel=2)
+            warnings.warn(
+                f"solver {self.backend.name!r} does not use a warm start; warm_start ignored",
+                RuntimeWarning,
+                stacklevel=2,
+            )
         self._local = threading.local()
 
     # The control cycle --------------------------------------------------------
@@ -170,10 +189,12 @@ class Stabilizer3D(StabilizerBase):
         out = np.empty(2 * self.nb_steps + 1)
         warm = self._warm()
         start = time.perf_counter()
-        cycle = CycleResult._make(self._cycle(c, v, self._spec, self._A_world, self._b, self._grid, warm, out))
+        cycle = CycleResult._make(
+            self._cycle(c, v, self._spec, self._A_world, self._b, self._grid, warm, out)
+        )
         elapsed = time.perf_counter() - start
         code = cycle.code
-        if code in _FOUND:
+        if code in FOUND_CODES:
             if self.warm_start:
                 self._local.previous = out[: self.nb_steps + 1]
             return Controls._from_cycle(self, cycle, out, False, elapsed)
@@ -207,18 +228,32 @@ class Stabilizer3D(StabilizerBase):
 
     def _cycle_problem(self, cycle: CycleResult) -> CaptureProblem:
         """The capture problem a compiled cycle solved (built on demand)."""
-        return self.problem_limits.problem(cycle.init_zbar, cycle.init_zbar_deriv, cycle.omega_min, cycle.omega_max)
+        return self.problem_limits.problem(
+            cycle.init_zbar, cycle.init_zbar_deriv, cycle.omega_min, cycle.omega_max
+        )
 
     def _cycle_solution(
-        self, problem: CaptureProblem, cycle: CycleResult, plan: NDArray[np.float64] | None, elapsed: float = 0.0
+        self,
+        problem: CaptureProblem,
+        cycle: CycleResult,
+        plan: NDArray[np.float64] | None,
+        elapsed: float = 0.0,
     ) -> CaptureSolution:
         """The solution of a compiled cycle (built on demand)."""
         status, message = STATUS_OF_CODE[cycle.code]
         n = self.nb_steps
         return CaptureSolution._from_kernel(
-            problem, status, message, self.backend.name,
-            None if plan is None else plan[: n + 1], None if plan is None else plan[n + 1 :],
-            elapsed, cycle.iterations, cycle.cost, cycle.omega_i, cycle.lambda_i,
+            problem,
+            status,
+            message,
+            self.backend.name,
+            None if plan is None else plan[: n + 1],
+            None if plan is None else plan[n + 1 :],
+            elapsed,
+            cycle.iterations,
+            cycle.cost,
+            cycle.omega_i,
+            cycle.lambda_i,
         )
 
     # Reference path (any backend) ---------------------------------------------
@@ -245,8 +280,18 @@ class Stabilizer3D(StabilizerBase):
         cd = check.vector("cbar_deriv", cbar_deriv, 2, error=ProblemError)
         fr = check.array("frame", frame, (3, 3))
         k = self.cop_gain if cop_gain is None else _gain("cop_gain", cop_gain)
-        return omega_bounds(self._A_world, self._b, fr[0, 0], fr[0, 1], cb[0], cb[1], cd[0], cd[1], k,
-                            math.sqrt(self.lambda_max))
+        return omega_bounds(
+            self._A_world,
+            self._b,
+            fr[0, 0],
+            fr[0, 1],
+            cb[0],
+            cb[1],
+            cd[0],
+            cd[1],
+            k,
+            math.sqrt(self.lambda_max),
+        )
 
     def compute_reference(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         """:meth:`compute` step by step from Python, with any backend (same maths, same controls)."""
@@ -258,13 +303,24 @@ class Stabilizer3D(StabilizerBase):
         vx, vy, vz = (float(x) for x in v)
         zbar = height_above_surface(rx, ry, rz, n[0], n[1], n[2])
         if not zbar > 0.0:
-            raise StateError("com", c.tolist(), f"CoM must be above the contact surface (z_bar = {zbar:.4g} m)")
+            raise StateError(
+                "com", c.tolist(), f"CoM must be above the contact surface (z_bar = {zbar:.4g} m)"
+            )
         ex0, ex1 = horizontal_axis(rx, ry, vx, vy, self.rest_tolerance)
         z_lo, z_hi = self.target_height_range
         if is_at_rest(rx, ry, rz, vx, vy, vz, z_lo, z_hi, self.rest_tolerance):
             lam = self._rest_lambda(rz)
-            return Controls(cop=o, lambda_i=lam, omega_i=math.sqrt(lam), com=c, contact=self.contact,
-                            gravity=self.gravity, mass=self.mass, at_rest=True, e_x=(ex0, ex1))
+            return Controls(
+                cop=o,
+                lambda_i=lam,
+                omega_i=math.sqrt(lam),
+                com=c,
+                contact=self.contact,
+                gravity=self.gravity,
+                mass=self.mass,
+                at_rest=True,
+                e_x=(ex0, ex1),
+            )
         zbar_d = height_above_surface(vx, vy, vz, n[0], n[1], n[2])
         cx, cy = to_frame(ex0, ex1, rx, ry)
         cvx, cvy = to_frame(ex0, ex1, vx, vy)

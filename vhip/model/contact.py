@@ -71,7 +71,11 @@ def check_rpy(rpy: Any, field: str = "rpy") -> tuple[float, float, float]:
     """
     values = check.array(field, rpy, (3,))
     roll, pitch, yaw = (float(v) for v in values)
-    for name, value, limit in (("roll", roll, MAX_TILT), ("pitch", pitch, MAX_TILT), ("yaw", yaw, 2 * math.pi)):
+    for name, value, limit in (
+        ("roll", roll, MAX_TILT),
+        ("pitch", pitch, MAX_TILT),
+        ("yaw", yaw, 2 * math.pi),
+    ):
         if abs(value) > limit:
             raise ProblemError(
                 field,
@@ -282,7 +286,7 @@ class Contact:
         return float(self.position[2] - (n[0] * dx + n[1] * dy) / n[2])
 
     def height_above(self, point: ArrayLike) -> float:
-        r"""Height :math:`\bar{z} = (\mathbf{c} \cdot \mathbf{n}) / (\mathbf{e}_z \cdot \mathbf{n})` [m], Eq. (7).
+        r"""Height :math:`\bar{z} = (\mathbf{c} \cdot \mathbf{n}) / (\mathbf{e}_z \cdot \mathbf{n})` [m] (7).
 
         Height of a point above the contact plane measured along the vertical,
         with ``point`` relative to the contact position.

@@ -34,7 +34,7 @@ returned as :math:`[2 \omega_{cap}, \omega_{cap}]`: the lower bound beyond the c
 
 @jit
 def height_above_surface(rx: float, ry: float, rz: float, nx: float, ny: float, nz: float) -> float:
-    r"""Eq. (7): :math:`\bar{z} = (\mathbf{r} \cdot \mathbf{n}) / n_z` [m] for ``r`` relative to the contact point.
+    r"""Eq. (7): :math:`\bar{z} = (\mathbf{r} \cdot \mathbf{n}) / n_z` [m] (``r`` from the contact point).
 
     The same formula gives :math:`\dot{\bar{z}}` [m/s] from the CoM velocity.
     """
@@ -64,7 +64,7 @@ def horizontal_axis(rx: float, ry: float, vx: float, vy: float, tolerance: float
 
 @jit
 def to_frame(ex0: float, ex1: float, ux: float, uy: float) -> tuple[float, float]:
-    r"""Coordinates :math:`(\mathbf{u} \cdot \mathbf{e}_x, \mathbf{u} \cdot \mathbf{e}_y)` of a horizontal vector."""
+    r"""Coordinates :math:`(\mathbf{u} \cdot \mathbf{e}_x, \mathbf{u} \cdot \mathbf{e}_y)` of a vector."""
     return ux * ex0 + uy * ex1, -ux * ex1 + uy * ex0
 
 
@@ -141,7 +141,9 @@ def omega_bounds(
     w_max = cap
     for r in range(A.shape[0]):
         ax, ay = to_frame(ex0, ex1, A[r, 0], A[r, 1])
-        w_min, w_max = tighten_omega_range(b[r] / gain - (ax * cx + ay * cy), ax * vx + ay * vy, w_min, w_max, cap)
+        w_min, w_max = tighten_omega_range(
+            b[r] / gain - (ax * cx + ay * cy), ax * vx + ay * vy, w_min, w_max, cap
+        )
     return w_min, max(w_max, 0.0)
 
 

@@ -1,4 +1,4 @@
-"""Layer 2, the problem: the boundedness condition, the capture problem, its polytope, statuses and solutions."""
+"""Layer 2, the problem: boundedness condition, capture problem, polytope, statuses and solutions."""
 
 from .boundedness import MAX_NB_STEPS, uniform_grid
 from .capture_problem import CaptureProblem, ProblemLimits

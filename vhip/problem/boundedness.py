@@ -92,12 +92,8 @@ def boundedness_integral(phi: NDArray[np.float64], delta: NDArray[np.float64]) -
 def boundedness_residual_scaled(
     phi: NDArray[np.float64], delta: NDArray[np.float64], zbar_over_g: float, zbar_deriv_over_g: float
 ) -> float:
-    r"""Residual :math:`h(\varphi)` of Eq. (44) [s] with :math:`\bar{z}_i / g` [s^2] and :math:`\dot{\bar{z}}_i / g` [s]."""
-    return (
-        boundedness_integral(phi, delta)
-        - zbar_over_g * math.sqrt(phi[delta.shape[0]])
-        - zbar_deriv_over_g
-    )
+    r"""Eq. (44) residual [s] from :math:`\bar{z}_i / g` [s^2] and :math:`\dot{\bar{z}}_i / g` [s]."""
+    return boundedness_integral(phi, delta) - zbar_over_g * math.sqrt(phi[delta.shape[0]]) - zbar_deriv_over_g
 
 
 @jit
@@ -164,7 +160,7 @@ __all__ = [
 
 @warmup("boundedness condition")
 def _warmup() -> None:
-    s, delta = uniform_grid(2)
+    _, delta = uniform_grid(2)
     phi = np.array([0.0, 1.0, 4.0])
     boundedness_residual(phi, np.ascontiguousarray(delta), 0.8, 0.1, 9.81)
     stiffness_variation_cost(phi, np.ascontiguousarray(delta))

@@ -64,7 +64,9 @@ LIMITS_DTYPE = np.dtype(
 _INF = math.inf
 
 
-def target_height_spec(value: Any, field: str = "target_height") -> tuple[float | tuple[float, float], float, float]:
+def target_height_spec(
+    value: Any, field: str = "target_height"
+) -> tuple[float | tuple[float, float], float, float]:
     """A target height (a number or a ``(z_min, z_max)`` pair) [m]: ``(spec, z_low, z_high)``.
 
     Raises:
@@ -105,8 +107,8 @@ class ProblemLimits:
     __slots__ = (
         "_record",
         "delta",
-        "grid",
         "gravity",
+        "grid",
         "lambda_max",
         "lambda_min",
         "nb_steps",
@@ -129,8 +131,12 @@ class ProblemLimits:
             raise ProblemError("lambda_max", lambda_max, f"must be > lambda_min = {lmin:g} [s^-2]")
         spec, z_lo, z_hi = target_height_spec(target_height)
         n = check.integer(
-            "nb_steps", nb_steps, low=2, high=MAX_NB_STEPS, why="the solve time grows with N; a few hundred "
-            "steps already resolve the plan far below measurement noise"
+            "nb_steps",
+            nb_steps,
+            low=2,
+            high=MAX_NB_STEPS,
+            why="the solve time grows with N; a few hundred "
+            "steps already resolve the plan far below measurement noise",
         )
         g = check.positive("gravity", gravity, unit="m s^-2")
         record = np.zeros(1, LIMITS_DTYPE)

@@ -107,7 +107,7 @@ def linear_status(lo: np.ndarray, hi: np.ndarray) -> int:
 
 @jit(inline="always")
 def extreme_points(lo: np.ndarray, hi: np.ndarray, phi_min: np.ndarray, phi_max: np.ndarray) -> None:
-    r"""Least and greatest elements :math:`\varphi^{\min}, \varphi^{\max}` of the polytope (with :math:`\varphi_0 = 0`)."""
+    r"""Least and greatest points :math:`\varphi^{\min}, \varphi^{\max}` (:math:`\varphi_0 = 0`)."""
     n = lo.shape[0] - 1
     phi_min[0] = 0.0
     phi_max[0] = 0.0

@@ -35,8 +35,8 @@ class SolutionStatus(str, enum.Enum):
 
     @property
     def found(self) -> bool:
-        """Whether the status comes with a solution."""
-        return self is SolutionStatus.OPTIMAL or self is SolutionStatus.FEASIBLE
+        """Whether the status comes with a solution (OPTIMAL or FEASIBLE, the codes of :func:`is_found`)."""
+        return self in _FOUND
 
     @property
     def infeasible(self) -> bool:
@@ -44,6 +44,7 @@ class SolutionStatus(str, enum.Enum):
         return self in _INFEASIBLE
 
 
+_FOUND = frozenset((SolutionStatus.OPTIMAL, SolutionStatus.FEASIBLE))
 _INFEASIBLE = frozenset(
     (
         SolutionStatus.EMPTY_OMEGA_RANGE,
@@ -117,9 +118,16 @@ STATUS_OF_CODE: dict[int, tuple[SolutionStatus, str]] = {
 }
 
 
+FOUND_CODES = (int(Code.OPTIMAL), int(Code.FEASIBLE))
+"""Kernel codes that come with a solution."""
+
+
 def is_found(code: int) -> bool:
-    """Whether a kernel code comes with a solution (the one "found" predicate)."""
-    return code == Code.OPTIMAL or code == Code.FEASIBLE
+    """Whether a kernel code comes with a solution (the one "found" predicate).
+
+    Vectorised: ``np.isin(codes, FOUND_CODES)``.
+    """
+    return code in FOUND_CODES
 
 
-__all__ = ["STATUS_OF_CODE", "Code", "SolutionStatus", "is_found"]
+__all__ = ["FOUND_CODES", "STATUS_OF_CODE", "Code", "SolutionStatus", "is_found"]

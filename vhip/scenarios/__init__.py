@@ -1,6 +1,6 @@
 """Layer 5, scenarios: the paper's push-recovery scenario and the Section V benchmark sampler."""
 
-from .push_recovery import (
+from .paper import (
     CONTACT_POSITION,
     CONTACT_RPY,
     FOOT,

@@ -34,7 +34,9 @@ def as_push(push: Any) -> Push:
         try:
             time_, dv = push
         except (TypeError, ValueError):
-            raise ProblemError("pushes", push, "each push is (time [s], velocity change [m/s] 3-vector)") from None
+            raise ProblemError(
+                "pushes", push, "each push is (time [s], velocity change [m/s] 3-vector)"
+            ) from None
     t = check.real("pushes", time_, low=0.0, unit="s")
     vec = check.vector("pushes", dv, 3, error=ProblemError)
     return Push(t, (float(vec[0]), float(vec[1]), float(vec[2])))

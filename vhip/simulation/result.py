@@ -17,6 +17,28 @@ from ..model.contact import Contact
 from .push import Push
 
 
+def distance_to_rest_segment(rel: NDArray[np.float64], heights: tuple[float, float]) -> NDArray[np.float64]:
+    """Distance [m] of CoM positions relative to the contact point (n x 3, or 3) to the rest segment.
+
+    The rest points are the vertical segment above the contact point between
+    the target heights (a single point for a fixed height).
+    """
+    rel = np.asarray(rel, dtype=float)
+    gap = rel[..., 2] - np.clip(rel[..., 2], heights[0], heights[1])
+    return np.sqrt(rel[..., 0] ** 2 + rel[..., 1] ** 2 + gap**2)
+
+
+def is_at_rest(
+    rel: NDArray[np.float64],
+    comd: NDArray[np.float64],
+    heights: tuple[float, float],
+    tolerance: float,
+    speed: float,
+) -> NDArray[np.bool_]:
+    """Rest test of runs: within ``tolerance`` [m] of the rest segment and slower than ``speed`` [m/s]."""
+    return (distance_to_rest_segment(rel, heights) <= tolerance) & (np.linalg.norm(comd, axis=-1) <= speed)
+
+
 class RunMetrics(Mapping[str, Any]):
     """Summary metrics of a run: a read-only mapping (JSON-friendly) with attribute access.
 
@@ -123,7 +145,9 @@ class SimulationResult:
 
     def __repr__(self) -> str:
         m = self.metrics
-        state = "came to rest" if m["came_to_rest"] else f"did not come to rest ({self.failure or 'time out'})"
+        state = (
+            "came to rest" if m["came_to_rest"] else f"did not come to rest ({self.failure or 'time out'})"
+        )
         return f"SimulationResult({len(self.t)} cycles of {self.dt:g} s, {state})"
 
     # Deprecated names -------------------------------------------------------
@@ -131,7 +155,9 @@ class SimulationResult:
     @property
     def lambda_(self) -> NDArray[np.float64]:
         """Deprecated name of :attr:`lambda_i`."""
-        warnings.warn("SimulationResult.lambda_ is deprecated: use lambda_i", DeprecationWarning, stacklevel=2)
+        warnings.warn(
+            "SimulationResult.lambda_ is deprecated: use lambda_i", DeprecationWarning, stacklevel=2
+        )
         return self.lambda_i
 
     @property
@@ -159,19 +185,15 @@ class SimulationResult:
         With a target height range the rest points form a vertical segment
         above the contact point, and this is the distance to that segment.
         """
-        low, high = self.rest_heights
-        base = self.final_contact.position
-        delta = self.com - base
-        height = np.clip(delta[:, 2], low, high)
-        return np.sqrt(delta[:, 0] ** 2 + delta[:, 1] ** 2 + (delta[:, 2] - height) ** 2)
+        return distance_to_rest_segment(self.com - self.final_contact.position, self.rest_heights)
 
     def _at_rest(self) -> NDArray[np.bool_]:
-        speeds = np.linalg.norm(self.comd, axis=1)
-        return (self.distance_to_rest <= self.rest_tolerance) & (speeds <= self.rest_speed)
+        rel = self.com - self.final_contact.position
+        return is_at_rest(rel, self.comd, self.rest_heights, self.rest_tolerance, self.rest_speed)
 
     @property
     def time_to_rest(self) -> float | None:
-        """First time [s] after which the CoM stays at rest (within ``rest_tolerance``, slower than ``rest_speed``)."""
+        """First time [s] after which the CoM stays at rest (near its rest point, slow)."""
         if self.failure is not None:
             return None
         far = np.nonzero(~self._at_rest())[0]
@@ -264,7 +286,10 @@ class SimulationResult:
             "lambda_applied_max": None if lam is None else lam[1],
             "lambda_within_bounds": bool(
                 lam is None
-                or (lam[0] >= self.lambda_bounds[0] * (1 - 1e-9) and lam[1] <= self.lambda_bounds[1] * (1 + 1e-9))
+                or (
+                    lam[0] >= self.lambda_bounds[0] * (1 - 1e-9)
+                    and lam[1] <= self.lambda_bounds[1] * (1 + 1e-9)
+                )
             ),
             "solve_time_median": float(np.median(solved)) if len(solved) else None,
             "solve_time_mean": float(np.mean(solved)) if len(solved) else None,
@@ -272,7 +297,9 @@ class SimulationResult:
             "failure": self.failure,
         }
         forces = self.contact_forces
-        values["peak_force"] = float(np.max(np.linalg.norm(forces, axis=1))) if forces is not None and len(forces) else None
+        values["peak_force"] = (
+            float(np.max(np.linalg.norm(forces, axis=1))) if forces is not None and len(forces) else None
+        )
         return RunMetrics(values)
 
     def to_dict(self) -> dict[str, Any]:
@@ -320,4 +347,4 @@ class SimulationResult:
         return str(path)
 
 
-__all__ = ["RunMetrics", "SimulationResult"]
+__all__ = ["RunMetrics", "SimulationResult", "distance_to_rest_segment", "is_at_rest"]

@@ -24,7 +24,7 @@ from ..exceptions import NoSolutionFound, ProblemError, VHIPError
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
 from .push import Push, as_push
-from .result import SimulationResult
+from .result import SimulationResult, is_at_rest
 
 MAX_CYCLES = 200_000
 """Default cap on the number of control cycles of one run (``duration / dt``), so that no call can run
@@ -71,7 +71,9 @@ def simulate(
         StateError: A bad initial state.
     """
     if not isinstance(controller, Controller):
-        raise ProblemError("controller", controller, "must be a vhip.control.Controller (a stabilizer or a peer)")
+        raise ProblemError(
+            "controller", controller, "must be a vhip.control.Controller (a stabilizer or a peer)"
+        )
     dt = check.positive("dt", dt, unit="s")
     duration = check.nonnegative("duration", duration, unit="s")
     limit = check.integer("max_cycles", max_cycles, low=1, high=100_000_000)
@@ -112,7 +114,7 @@ def simulate(
         while pending and pending[0].time <= t:
             v = v + np.asarray(pending.pop(0).delta_velocity)
         comds[-1] = v.copy()
-        if stop_at_rest and _at_rest(c, v, contact, heights, rest_tolerance, rest_speed):
+        if stop_at_rest and is_at_rest(c - contact.position, v, heights, rest_tolerance, rest_speed):
             break
         try:
             controls = controller.compute(c, v)
@@ -169,22 +171,6 @@ def simulate(
         mass=controller.mass,
         gravity=gravity,
     )
-
-
-def _at_rest(
-    c: NDArray[np.float64],
-    v: NDArray[np.float64],
-    contact: Contact,
-    heights: tuple[float, float],
-    tolerance: float,
-    speed: float,
-) -> bool:
-    """Whether the CoM is within ``tolerance`` of its rest segment and slower than ``speed``."""
-    if math.sqrt(float(v @ v)) > speed:
-        return False
-    rel = c - contact.position
-    gap = rel[2] - min(max(rel[2], heights[0]), heights[1])
-    return math.sqrt(rel[0] ** 2 + rel[1] ** 2 + gap**2) <= tolerance
 
 
 __all__ = ["MAX_CYCLES", "simulate"]

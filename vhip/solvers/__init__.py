@@ -100,9 +100,11 @@ def solve_capture_problem(
     """
     if type(problem) is not CaptureProblem and not isinstance(problem, CaptureProblem):
         raise ProblemError("problem", problem, "must be a vhip.CaptureProblem")
-    backend = _instances.get(DEFAULT_SOLVER if solver is None else solver) if (
-        solver is None or type(solver) is str
-    ) else None
+    backend = (
+        _instances.get(DEFAULT_SOLVER if solver is None else solver)
+        if (solver is None or type(solver) is str)
+        else None
+    )
     if backend is None:
         backend = get_backend(solver)
     return backend.solve(problem, warm_start)

@@ -89,7 +89,7 @@ class IpoptBackend(Backend):
     def solve(
         self, problem: CaptureProblem, warm_start: NDArray[np.float64] | None = None
     ) -> CaptureSolution:
-        """Solve with IPOPT; linear infeasibility is decided before calling it, the rest is IPOPT's verdict."""
+        """Solve with IPOPT; linear infeasibility is decided first, the rest is IPOPT's verdict."""
         self._ignore_warm_start(warm_start)
         start = time.perf_counter()
         lo, hi = problem.row_bounds()
@@ -130,7 +130,9 @@ class IpoptBackend(Backend):
         violation = problem.constraint_violation(phi)
         if violation <= FEASIBILITY_TOLERANCE:
             status = SolutionStatus.OPTIMAL if stats.get("success", False) else SolutionStatus.FEASIBLE
-            return CaptureSolution(problem, status, f"IPOPT: {ipopt_status}", self.name, phi, elapsed, iterations)
+            return CaptureSolution(
+                problem, status, f"IPOPT: {ipopt_status}", self.name, phi, elapsed, iterations
+            )
         if ipopt_status in ("Infeasible_Problem_Detected", "Restoration_Failed"):
             status = SolutionStatus.BOUNDEDNESS_INFEASIBLE
         elif ipopt_status == "Maximum_Iterations_Exceeded":

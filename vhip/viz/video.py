@@ -9,6 +9,7 @@ k / fps, and the total length is exact to 10 ms.
 
 from __future__ import annotations
 
+import itertools
 import os
 from pathlib import Path
 from types import TracebackType
@@ -26,10 +27,12 @@ FORMATS = (".mp4", ".gif")
 def gif_durations(count: int, fps: float) -> list[int]:
     """Per-frame delays [ms] (multiples of 10) whose running sum tracks ``k / fps`` (module docstring)."""
     marks = [round(100.0 * k / fps) for k in range(count + 1)]  # centiseconds
-    return [10 * max(1, b - a) for a, b in zip(marks[:-1], marks[1:], strict=True)]
+    return [10 * max(1, b - a) for a, b in itertools.pairwise(marks)]
 
 
-def check_output(path: str | os.PathLike[str], formats: tuple[str, ...] = FORMATS, option: str = "path") -> str:
+def check_output(
+    path: str | os.PathLike[str], formats: tuple[str, ...] = FORMATS, option: str = "path"
+) -> str:
     """Validate an output path before any work: known suffix and an existing, writable folder.
 
     Raises:
@@ -71,8 +74,14 @@ class VideoWriter:
             require("imageio_ffmpeg")
             try:
                 self._writer = imageio.get_writer(
-                    self.path, format="FFMPEG", mode="I", fps=self.fps, codec="libx264",
-                    pixelformat="yuv420p", macro_block_size=1, ffmpeg_log_level="error",
+                    self.path,
+                    format="FFMPEG",
+                    mode="I",
+                    fps=self.fps,
+                    codec="libx264",
+                    pixelformat="yuv420p",
+                    macro_block_size=1,
+                    ffmpeg_log_level="error",
                     output_params=["-threads", "1"],
                 )
             except Exception as exc:  # imageio reports encoder problems with its own exceptions
@@ -109,8 +118,12 @@ class VideoWriter:
         elif self._frames:
             iio = require("imageio.v3")
             iio.imwrite(
-                self.path, np.stack(self._frames), plugin="pillow", extension=".gif",
-                duration=gif_durations(len(self._frames), self.fps), loop=0,
+                self.path,
+                np.stack(self._frames),
+                plugin="pillow",
+                extension=".gif",
+                duration=gif_durations(len(self._frames), self.fps),
+                loop=0,
             )
             self._frames = []
         return self.path
@@ -120,7 +133,7 @@ class VideoWriter:
         if self._writer is not None:
             try:
                 self._writer.close()
-            except Exception:  # noqa: BLE001 - the file is removed anyway
+            except Exception:
                 pass
             self._writer = None
         self._frames = []

@@ -71,8 +71,17 @@ class DedicatedBackend(Backend):
         elapsed = time.perf_counter() - start
         status, message = STATUS_OF_CODE[code]
         return CaptureSolution._from_kernel(
-            problem, status, message, self.name, out[: n + 1], out[n + 1 :], elapsed, iterations,
-            cost, omega_i, lambda_i,
+            problem,
+            status,
+            message,
+            self.name,
+            out[: n + 1],
+            out[n + 1 :],
+            elapsed,
+            iterations,
+            cost,
+            omega_i,
+            lambda_i,
         )
 
     def cycle3d(self) -> Callable[..., Any]:

@@ -22,7 +22,7 @@ from ...exceptions import ProblemError
 from ...model.constants import DEFAULT_GRAVITY
 from ...problem.boundedness import MAX_NB_STEPS, packed_grid
 from ...problem.polytope import fill_rows
-from ...problem.status import STATUS_OF_CODE, Code, SolutionStatus
+from ...problem.status import FOUND_CODES, STATUS_OF_CODE, Code, SolutionStatus
 from .kernel import MAX_ITERATIONS, check_rows, optimize_rows, workspace
 
 CHUNK = 256
@@ -30,8 +30,25 @@ CHUNK = 256
 
 
 @jit(parallel=True)
-def _solve_many(grid, lmin, lmax, gravity, z_low, z_high, w_min, w_max, zbar, zbar_d, valid, max_iter,
-                out_phi, out_lambdas, out_code, out_cost, out_iters):
+def _solve_many(
+    grid,
+    lmin,
+    lmax,
+    gravity,
+    z_low,
+    z_high,
+    w_min,
+    w_max,
+    zbar,
+    zbar_d,
+    valid,
+    max_iter,
+    out_phi,
+    out_lambdas,
+    out_code,
+    out_cost,
+    out_iters,
+):
     m = lmin.shape[0]
     n = grid.shape[1] - 1
     delta = grid[1, :n]
@@ -53,8 +70,9 @@ def _solve_many(grid, lmin, lmax, gravity, z_low, z_high, w_min, w_max, zbar, zb
             if code != Code.FEASIBLE_VERDICT.value:
                 out_code[i] = code
                 continue
-            code, it, cost, _, _ = optimize_rows(delta, s, lo, hi, alpha, beta, warm, max_iter,
-                                                 out_phi[i], out_lambdas[i], ws, iws)
+            code, it, cost, _, _ = optimize_rows(
+                delta, s, lo, hi, alpha, beta, warm, max_iter, out_phi[i], out_lambdas[i], ws, iws
+            )
             out_code[i] = code
             out_cost[i] = cost
             out_iters[i] = it
@@ -97,8 +115,7 @@ class BatchSolution:
 
     def __repr__(self) -> str:
         return (
-            f"BatchSolution({len(self)} problems, {int(self.found.sum())} found, "
-            f"{len(self.invalid)} invalid)"
+            f"BatchSolution({len(self)} problems, {int(self.found.sum())} found, {len(self.invalid)} invalid)"
         )
 
 
@@ -148,9 +165,14 @@ def solve_capture_problems(
     n = check.integer("nb_steps", nb_steps, low=2, high=MAX_NB_STEPS)
     g = check.positive("gravity", gravity, unit="m s^-2")
     max_iter = check.integer("max_iterations", max_iterations, low=1, high=100_000)
-    columns = {name: _column(name, value) for name, value in zip(
-        _FIELDS, (lambda_min, lambda_max, init_zbar, init_zbar_deriv, init_omega_min, init_omega_max), strict=True
-    )}
+    columns = {
+        name: _column(name, value)
+        for name, value in zip(
+            _FIELDS,
+            (lambda_min, lambda_max, init_zbar, init_zbar_deriv, init_omega_min, init_omega_max),
+            strict=True,
+        )
+    }
     heights = check.real_array("target_height", target_height)
     if heights.ndim == 2 and heights.shape[1] == 2:
         z_low, z_high = heights[:, 0], heights[:, 1]
@@ -163,7 +185,9 @@ def solve_capture_problems(
     except ValueError:
         shapes = {name: col.shape for name, col in columns.items()} | {"target_height": heights.shape}
         raise ProblemError("arrays", shapes, "shapes do not broadcast together") from None
-    data = {name: np.ascontiguousarray(a) for name, a in zip((*_FIELDS, "z_low", "z_high"), arrays, strict=True)}
+    data = {
+        name: np.ascontiguousarray(a) for name, a in zip((*_FIELDS, "z_low", "z_high"), arrays, strict=True)
+    }
     m = len(data["lambda_min"])
     invalid = _invalid_rows(data)
     valid = np.ones(m, dtype=np.bool_)
@@ -177,12 +201,25 @@ def solve_capture_problems(
     ensure_compiled()
     clean = {k: np.where(valid, v, 1.0) for k, v in data.items()}  # keep NaN out of the kernel
     _solve_many(
-        packed_grid(n), clean["lambda_min"], np.where(valid, data["lambda_max"], 2.0), g,
-        clean["z_low"], clean["z_high"], np.where(valid, data["init_omega_min"], 0.0),
-        np.where(valid, data["init_omega_max"], 0.0), clean["init_zbar"],
-        np.where(valid, data["init_zbar_deriv"], 0.0), valid, max_iter, phi, lambdas, codes, cost, iters,
+        packed_grid(n),
+        clean["lambda_min"],
+        np.where(valid, data["lambda_max"], 2.0),
+        g,
+        clean["z_low"],
+        clean["z_high"],
+        np.where(valid, data["init_omega_min"], 0.0),
+        np.where(valid, data["init_omega_max"], 0.0),
+        clean["init_zbar"],
+        np.where(valid, data["init_zbar_deriv"], 0.0),
+        valid,
+        max_iter,
+        phi,
+        lambdas,
+        codes,
+        cost,
+        iters,
     )
-    found = (codes == Code.OPTIMAL) | (codes == Code.FEASIBLE)
+    found = np.isin(codes, FOUND_CODES)
     omega_i = np.full(m, np.nan)
     lambda_i = np.full(m, np.nan)
     omega_i[found] = np.sqrt(phi[found, -1])

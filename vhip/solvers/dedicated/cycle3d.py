@@ -113,8 +113,26 @@ def cycle3d(com, comd, spec, A, b, grid, warm, out):
     nrm = p.normal
     for i in range(3):
         if not (math.isfinite(com[i]) and math.isfinite(comd[i])):
-            return (Code.STATE_NOT_FINITE.value, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
-                    1.0, 0.0, 0.0, 0.0, 0.0)
+            return (
+                Code.STATE_NOT_FINITE.value,
+                0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                1.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            )
     rx = com[0] - origin[0]
     ry = com[1] - origin[1]
     rz = com[2] - origin[2]
@@ -122,12 +140,48 @@ def cycle3d(com, comd, spec, A, b, grid, warm, out):
     zbar = height_above_surface(rx, ry, rz, nrm[0], nrm[1], nrm[2])
     ex0, ex1 = horizontal_axis(rx, ry, vx, vy, p.rest_tolerance)
     if not zbar > 0.0:
-        return (Code.BELOW_SURFACE.value, 0, 0.0, 0.0, 0.0, 0.0, zbar, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, ex0, ex1,
-                0.0, 0.0, 0.0)
+        return (
+            Code.BELOW_SURFACE.value,
+            0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            zbar,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            ex0,
+            ex1,
+            0.0,
+            0.0,
+            0.0,
+        )
     if is_at_rest(rx, ry, rz, vx, vy, vz, p.z_low, p.z_high, p.rest_tolerance):
         lam = p.gravity / rz
-        return (Code.AT_REST.value, 0, 0.0, 0.0, lam, math.sqrt(lam), zbar, 0.0, 0.0, 0.0,
-                origin[0], origin[1], origin[2], ex0, ex1, lam * rx, lam * ry, lam * rz - p.gravity)
+        return (
+            Code.AT_REST.value,
+            0,
+            0.0,
+            0.0,
+            lam,
+            math.sqrt(lam),
+            zbar,
+            0.0,
+            0.0,
+            0.0,
+            origin[0],
+            origin[1],
+            origin[2],
+            ex0,
+            ex1,
+            lam * rx,
+            lam * ry,
+            lam * rz - p.gravity,
+        )
     zbar_d = height_above_surface(vx, vy, vz, nrm[0], nrm[1], nrm[2])
     cx, cy = to_frame(ex0, ex1, rx, ry)
     cvx, cvy = to_frame(ex0, ex1, vx, vy)
@@ -147,24 +201,71 @@ def cycle3d(com, comd, spec, A, b, grid, warm, out):
         code = check_rows(delta, lo, hi, alpha, beta, ws)
         if code != Code.FEASIBLE_VERDICT.value:
             continue
-        code, it, cost, omega, lam = optimize_rows(delta, s, lo, hi, alpha, beta, warm, p.max_iterations,
-                                                   phi, lambdas, ws, iws)
+        code, it, cost, omega, lam = optimize_rows(
+            delta, s, lo, hi, alpha, beta, warm, p.max_iterations, phi, lambdas, ws, iws
+        )
         iters += it
         if code == Code.OPTIMAL.value or code == Code.FEASIBLE.value:
             # corrected Eq. (48): p_i = k (cbar_i + cbar_dot_i / omega_i), lifted onto the contact plane
             hx, hy = from_frame(ex0, ex1, gain * (cx + cvx / omega), gain * (cy + cvy / omega))
             hz = lift_onto_plane(hx, hy, nrm[0], nrm[1], nrm[2])
-            return (code, iters, cost, gain, lam, omega, zbar, zbar_d, w_min, w_max,
-                    origin[0] + hx, origin[1] + hy, origin[2] + hz, ex0, ex1,
-                    lam * (rx - hx), lam * (ry - hy), lam * (rz - hz) - p.gravity)
+            return (
+                code,
+                iters,
+                cost,
+                gain,
+                lam,
+                omega,
+                zbar,
+                zbar_d,
+                w_min,
+                w_max,
+                origin[0] + hx,
+                origin[1] + hy,
+                origin[2] + hz,
+                ex0,
+                ex1,
+                lam * (rx - hx),
+                lam * (ry - hy),
+                lam * (rz - hz) - p.gravity,
+            )
     for j in range(2 * n + 1):
         out[j] = 0.0
-    return code, iters, 0.0, gain, 0.0, 0.0, zbar, zbar_d, w_min, w_max, 0.0, 0.0, 0.0, ex0, ex1, 0.0, 0.0, 0.0
+    return (
+        code,
+        iters,
+        0.0,
+        gain,
+        0.0,
+        0.0,
+        zbar,
+        zbar_d,
+        w_min,
+        w_max,
+        0.0,
+        0.0,
+        0.0,
+        ex0,
+        ex1,
+        0.0,
+        0.0,
+        0.0,
+    )
 
 
 def cycle_spec(
-    origin, normal, lambda_min, lambda_max, gravity, z_low, z_high, rest_tolerance, max_cop_gain, gain_ratio,
-    nb_gains, max_iterations=MAX_ITERATIONS,
+    origin,
+    normal,
+    lambda_min,
+    lambda_max,
+    gravity,
+    z_low,
+    z_high,
+    rest_tolerance,
+    max_cop_gain,
+    gain_ratio,
+    nb_gains,
+    max_iterations=MAX_ITERATIONS,
 ):
     """The read-only :data:`CYCLE_DTYPE` record of a stabilizer (values already validated)."""
     spec = np.zeros(1, CYCLE_DTYPE)

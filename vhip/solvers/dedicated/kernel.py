@@ -41,7 +41,7 @@ MAX_ITERATIONS = 200
 """Default cap on the Newton iterations of each phase (outcome ``ITERATION_LIMIT`` past it)."""
 
 OPTIMAL_TOLERANCE = 1e-12
-"""Largest constraint violation (rows, relative to max(1, phi_N bound), and |h| [s]) of an ``optimal`` point."""
+"""Largest violation of an ``optimal`` point: rows (relative to max(1, phi_N bound)) and |h| [s]."""
 
 CONVERGED_STEP = 1e-6
 """Relative size of a full Newton step after which the next one (about its square) is skipped."""
@@ -453,7 +453,7 @@ def _kkt_direction(m, h, rd, re1, re2, gr, hr, l0, l1, l2, x, z, dv):
 
 @jit(inline="always")
 def _activate_row(phi, act, order, clock, block_row, lo, hi, n):
-    """Add the row that blocked the step (+(r + 1) upper, -(r + 1) lower) to the working set, exactly on its bound."""
+    """Add the row that blocked the step (+(r + 1) upper, -(r + 1) lower) to the working set, on its bound."""
     r = abs(block_row) - 1
     side = 1 if block_row > 0 else -1
     act[r] = side
@@ -708,7 +708,18 @@ def solve_problem(grid, limits, zbar, zbar_deriv, omega_min, omega_max, warm, ma
     delta = grid[1, :n]
     ws, iws = workspace(n)
     lo, hi = ws[_W_LO], ws[_W_HI]
-    fill_rows(delta, lim.lambda_min, lim.lambda_max, lim.gravity, lim.z_low, lim.z_high, omega_min, omega_max, lo, hi)
+    fill_rows(
+        delta,
+        lim.lambda_min,
+        lim.lambda_max,
+        lim.gravity,
+        lim.z_low,
+        lim.z_high,
+        omega_min,
+        omega_max,
+        lo,
+        hi,
+    )
     g = lim.gravity
     alpha = zbar / g
     beta = zbar_deriv / g

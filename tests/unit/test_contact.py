@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 import vhip
-from vhip.contact import rotation_from_rpy
+from vhip.model import rotation_from_rpy
 
 
 def test_rectangle_halfspace_and_margin():
-    c = vhip.Contact([1.0, 2.0, 0.0], np.eye(3), shape=(0.12, 0.06))
+    c = vhip.Contact([1.0, 2.0, 0.0], np.eye(3), half_sizes=(0.12, 0.06))
     A, _ = c.halfspace
     assert A.shape == (4, 2) and np.allclose(np.linalg.norm(A, axis=1), 1)
     assert np.isclose(c.margin([1.0, 2.0, 0.0]), 0.06)
@@ -30,7 +30,7 @@ def test_polygon_from_vertices_any_order():
 
 def test_tilted_surface_height_and_zbar():
     rot = rotation_from_rpy(0.2, -0.3, 0.5)
-    c = vhip.Contact([0.1, 0.2, 0.05], rot, shape=(0.12, 0.06))
+    c = vhip.Contact([0.1, 0.2, 0.05], rot, half_sizes=(0.12, 0.06))
     n = c.normal
     for x, y in [(0.1, 0.2), (0.2, 0.1), (-0.1, 0.3)]:
         z = c.surface_height(x, y)
@@ -42,7 +42,7 @@ def test_tilted_surface_height_and_zbar():
 
 def test_horizontal_halfspace_is_vertical_projection(rng):
     rot = rotation_from_rpy(0.3, 0.25, 0.4)
-    c = vhip.Contact([0.2, 0.1, 0.0], rot, shape=(0.12, 0.06))
+    c = vhip.Contact([0.2, 0.1, 0.0], rot, half_sizes=(0.12, 0.06))
     ex = np.array([np.cos(0.7), np.sin(0.7), 0.0])
     ey = np.array([-ex[1], ex[0], 0.0])
     A, b = c.horizontal_halfspace(ex, ey)
@@ -57,10 +57,10 @@ def test_horizontal_halfspace_is_vertical_projection(rng):
 
 def test_contact_rejects_bad_data():
     with pytest.raises(vhip.ProblemError, match="position"):
-        vhip.Contact([0, np.nan, 0], shape=(0.1, 0.1))
+        vhip.Contact([0, np.nan, 0], half_sizes=(0.1, 0.1))
     with pytest.raises(vhip.ProblemError, match="rotation"):
-        vhip.Contact([0, 0, 0], 2 * np.eye(3), shape=(0.1, 0.1))
-    with pytest.raises(vhip.ProblemError, match="shape"):
-        vhip.Contact([0, 0, 0], shape=(0.1, -0.1))
+        vhip.Contact([0, 0, 0], 2 * np.eye(3), half_sizes=(0.1, 0.1))
+    with pytest.raises(vhip.ProblemError, match="half_sizes"):
+        vhip.Contact([0, 0, 0], half_sizes=(0.1, -0.1))
     with pytest.raises(vhip.ProblemError, match="normal"):
-        vhip.Contact([0, 0, 0], rotation_from_rpy(np.pi / 2, 0, 0), shape=(0.1, 0.1))
+        vhip.Contact([0, 0, 0], rotation_from_rpy(np.pi / 2, 0, 0), half_sizes=(0.1, 0.1))

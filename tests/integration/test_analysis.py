@@ -9,9 +9,10 @@ import pytest
 
 import vhip
 from vhip.analysis import is_capturable, is_viable_2d, physical_limit_2d, viability_bounds, z_crit
-from vhip.peers import CapturePointController, DCMController, KoolenController
+from vhip.control import CapturePointController, DCMController, KoolenController, Stabilizer2D, Stabilizer3D
 from vhip.simulation import simulate
-from vhip.stabilizers import Stabilizer2D, Stabilizer3D
+
+pytestmark = pytest.mark.integration
 
 G = 9.81
 LMIN, LMAX = 0.1 * G, 2 * G
@@ -61,7 +62,7 @@ def test_discretised_verdict_agrees_with_eqs_23_24_as_n_grows():
 
 
 def test_is_capturable_is_the_exact_verdict():
-    foot = vhip.Contact([0.3, 0.0, 0.0], shape=(0.12, 0.06))
+    foot = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = Stabilizer3D(foot, 0.8, LMIN, LMAX)
     assert is_capturable(ctrl, [0, 0, 0.8], [1.0, 0, 0])
     assert not is_capturable(ctrl, [0, 0, 0.8], [4.0, 0, 0])
@@ -69,7 +70,7 @@ def test_is_capturable_is_the_exact_verdict():
 
 
 def test_physical_limit_contains_what_controllers_capture():
-    foot = vhip.Contact([0.35, 0.0, 0.0], shape=(0.12, 0.06))
+    foot = vhip.Contact([0.35, 0.0, 0.0], half_sizes=(0.12, 0.06))
     best = Stabilizer3D(foot, (0.7, 0.9), LMIN, LMAX, cop_gain="adaptive")
     for v in (0.5, 0.8, 1.5, 1.9, 2.3):
         captured = simulate(best, [0, 0, 0.8], [v, 0, 0], duration=5.0, stop_at_rest=True).came_to_rest
@@ -79,17 +80,17 @@ def test_physical_limit_contains_what_controllers_capture():
 
 @pytest.mark.parametrize("cls", [CapturePointController, DCMController, KoolenController])
 def test_peer_controllers_stop_a_moderate_approach(cls):
-    foot = vhip.Contact([0.25, 0.0, 0.0], shape=(0.12, 0.06))
+    foot = vhip.Contact([0.25, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = cls(foot, 0.8, LMIN, LMAX)
     v = 0.8 if cls is not KoolenController else 0.85
     result = simulate(ctrl, [0, 0, 0.8], [v, 0, 0], duration=5.0, stop_at_rest=True)
     assert result.came_to_rest, result.failure
     assert result.cop_margin >= -1e-9
-    assert np.all(result.lambda_ >= LMIN - 1e-12) and np.all(result.lambda_ <= LMAX + 1e-12)
+    assert np.all(result.lambda_i >= LMIN - 1e-12) and np.all(result.lambda_i <= LMAX + 1e-12)
 
 
 def test_koolen_path_has_zero_orbital_energy():
-    foot = vhip.Contact([0.3, 0.0, 0.0], shape=(0.12, 0.06))
+    foot = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = KoolenController(foot, 0.8, LMIN, LMAX)
     x0, xd0, z0, zd0 = -0.3, 1.0, 0.85, 0.2
     a1, a2, a3 = ctrl.path_coefficients(x0, xd0, z0, zd0)
@@ -103,7 +104,7 @@ def test_koolen_path_has_zero_orbital_energy():
 
 
 def test_peers_reject_bad_input():
-    foot = vhip.Contact([0.3, 0.0, 0.0], shape=(0.12, 0.06))
+    foot = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
     with pytest.raises(vhip.ProblemError):
         CapturePointController(foot, 0.8, LMIN, LMAX, gain=0.5)
     with pytest.raises(vhip.StateError):
@@ -112,7 +113,7 @@ def test_peers_reject_bad_input():
 
 def test_compare_quick_writes_table_and_figure(tmp_path, monkeypatch):
     pytest.importorskip("matplotlib")
-    from vhip import compare
+    from vhip.analysis import compare
 
     # a coarse run of the real comparison (grids shrunk further for the test)
     kept = [*list(compare.METHODS)[:3], compare.LIPM]
@@ -125,11 +126,11 @@ def test_compare_quick_writes_table_and_figure(tmp_path, monkeypatch):
 
 
 def test_batch_open_loop_map_matches_the_stabilizer_verdict():
-    from vhip import compare
+    from vhip.analysis import compare
 
     speeds, heights = np.array([0.7, 1.0, 1.5, 1.8]), np.array([0.7, 0.8, 0.95])
     grid = np.array(compare.open_loop_map(0.35, speeds, heights))
-    foot = vhip.Contact([0.35, 0.0, 0.0], shape=(0.12, 0.06))
+    foot = vhip.Contact([0.35, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = Stabilizer3D(foot, 0.8, LMIN, LMAX)
     for i, z in enumerate(heights):
         for j, v in enumerate(speeds):
@@ -138,7 +139,7 @@ def test_batch_open_loop_map_matches_the_stabilizer_verdict():
 
 
 def test_problem_is_feasible_agrees_with_the_solver(rng):
-    from conftest import random_problem
+    from helpers import random_problem
 
     from vhip.analysis import problem_is_feasible
 

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 import vhip
-from vhip.contact import rotation_from_rpy
-from vhip.stabilizers import Stabilizer2D, Stabilizer3D
+from vhip.control import Stabilizer2D, Stabilizer3D
+from vhip.model import rotation_from_rpy
 
 G = 9.81
 LMIN, LMAX = 0.1 * G, 2 * G
@@ -17,22 +17,22 @@ LMIN, LMAX = 0.1 * G, 2 * G
 
 @pytest.fixture
 def flat() -> vhip.Contact:
-    return vhip.Contact([0.3, 0.0, 0.0], np.eye(3), shape=(0.12, 0.06))
+    return vhip.Contact([0.3, 0.0, 0.0], np.eye(3), half_sizes=(0.12, 0.06))
 
 
 @pytest.fixture
 def tilted() -> vhip.Contact:
-    return vhip.Contact([0.25, -0.1, 0.02], rotation_from_rpy(-0.2, -0.25, 0.4), shape=(0.12, 0.06))
+    return vhip.Contact([0.25, -0.1, 0.02], rotation_from_rpy(-0.2, -0.25, 0.4), half_sizes=(0.12, 0.06))
 
 
 def test_2d_controls(flat):
     ctrl = Stabilizer2D(flat, 0.8, LMIN, LMAX)
     out = ctrl.compute([0.0, 0.0, 0.8], [1.0, 0.0, 0.1])
     assert np.allclose(out.cop, flat.position)
-    assert np.isclose(out.omega, 1.0 / 0.3)
-    assert LMIN <= out.lambda_ <= LMAX
-    assert out.problem.init_omega_min == out.problem.init_omega_max == out.omega
-    assert np.isclose(out.lambda_, out.solution.lambda_i)
+    assert np.isclose(out.omega_i, 1.0 / 0.3)
+    assert LMIN <= out.lambda_i <= LMAX
+    assert out.problem.init_omega_min == out.problem.init_omega_max == out.omega_i
+    assert np.isclose(out.lambda_i, out.solution.lambda_i)
 
 
 def test_3d_controls_and_cop_on_surface_inside_polygon(tilted, rng):
@@ -45,12 +45,12 @@ def test_3d_controls_and_cop_on_surface_inside_polygon(tilted, rng):
             continue
         assert abs((out.cop - tilted.position) @ tilted.normal) < 1e-12
         assert tilted.margin(out.cop) >= -1e-9
-        assert LMIN - 1e-9 <= out.lambda_ <= LMAX + 1e-9
+        assert LMIN - 1e-9 <= out.lambda_i <= LMAX + 1e-9
         k = ctrl.cop_gain
         # corrected Eq. (48): p = k (cbar + cbar_dot / omega) in the frame of Fig. 1
         ex, ey = out.frame[0], out.frame[1]
         rel = np.array([0.0, 0.0, 0.8]) - tilted.position
-        p = k * (np.array([rel @ ex, rel @ ey]) + np.array([comd @ ex, comd @ ey]) / out.omega)
+        p = k * (np.array([rel @ ex, rel @ ey]) + np.array([comd @ ex, comd @ ey]) / out.omega_i)
         horizontal = out.cop - tilted.position
         assert np.allclose([horizontal @ ex, horizontal @ ey], p, atol=1e-12)
 
@@ -62,10 +62,10 @@ def test_3d_frame_and_invariance_to_rotations_about_vertical(tilted):
     assert np.allclose(out.frame[0][:2], tilted.position[:2] / np.linalg.norm(tilted.position[:2]))
     assert np.isclose(out.frame[0] @ out.frame[1], 0.0) and np.allclose(out.frame[2], [0, 0, 1])
     yaw = rotation_from_rpy(0.0, 0.0, 1.1)
-    turned = vhip.Contact(yaw @ tilted.position, yaw @ tilted.rotation, shape=(0.12, 0.06))
+    turned = vhip.Contact(yaw @ tilted.position, yaw @ tilted.rotation, half_sizes=(0.12, 0.06))
     out2 = Stabilizer3D(turned, 0.8, LMIN, LMAX).compute(yaw @ com, yaw @ comd)
     assert np.allclose(out2.cop, yaw @ out.cop, atol=1e-12)
-    assert np.isclose(out2.lambda_, out.lambda_, rtol=1e-10)
+    assert np.isclose(out2.lambda_i, out.lambda_i, rtol=1e-10)
 
 
 def test_rest_controls(flat, tilted):
@@ -74,7 +74,7 @@ def test_rest_controls(flat, tilted):
         out = ctrl.compute(c, np.zeros(3))
         assert out.at_rest and out.solution is None
         assert np.allclose(out.cop, ctrl.contact.position)
-        assert np.isclose(out.lambda_, G / 0.8)
+        assert np.isclose(out.lambda_i, G / 0.8)
 
 
 def test_push_from_rest_in_3d(tilted):
@@ -84,11 +84,11 @@ def test_push_from_rest_in_3d(tilted):
     for v in ([0.05, 0.02, 0.0], [0.0, 0.0, 0.2], [0.0, 0.0, -0.2]):
         out = ctrl.compute(c, v)
         assert not out.at_rest and out.solution.found
-        assert all(math.isfinite(x) for x in (*out.cop, out.lambda_, out.omega))
+        assert all(math.isfinite(x) for x in (*out.cop, out.lambda_i, out.omega_i))
         assert tilted.margin(out.cop) >= -1e-9
     # at rest above the contact but below the target height: Problem 2 lifts the CoM
     out = ctrl.compute(tilted.position + np.array([0, 0, 0.75]), np.zeros(3))
-    assert not out.at_rest and out.lambda_ > G / 0.75
+    assert not out.at_rest and out.lambda_i > G / 0.75
 
 
 def test_push_from_rest_in_2d_is_a_state_error(flat):
@@ -117,7 +117,7 @@ def test_bad_states_raise_state_error(cls, flat):
 
 def test_2d_specific_state_errors(flat):
     ctrl = Stabilizer2D(flat, 0.8, LMIN, LMAX)
-    with pytest.raises(vhip.StateError, match="not planar"):
+    with pytest.raises(vhip.StateError, match=r"lateral velocity 0\.2 m/s"):
         ctrl.compute([0, 0, 0.8], [1.0, 0.2, 0.0])
     with pytest.raises(vhip.StateError, match="not moving towards"):
         ctrl.compute([0, 0, 0.8], [-0.5, 0.0, 0.0])
@@ -157,12 +157,12 @@ def test_solvers_give_the_same_controls(tilted):
         for s in ("dedicated", "ipopt")
     ]
     assert np.allclose(outs[0].cop, outs[1].cop, atol=1e-6)
-    assert np.isclose(outs[0].lambda_, outs[1].lambda_, rtol=1e-6)
+    assert np.isclose(outs[0].lambda_i, outs[1].lambda_i, rtol=1e-6)
 
 
 def test_fast_path_matches_reference_implementation(tilted, rng):
     ctrl = Stabilizer3D(tilted, 0.8, LMIN, LMAX)
-    assert ctrl._fast
+    assert ctrl.backend.cycle3d() is not None  # the dedicated backend runs the fused cycle
     compared = 0
     for _ in range(200):
         com = np.array([rng.uniform(-0.1, 0.1), rng.uniform(-0.1, 0.1), rng.uniform(0.7, 0.95)])
@@ -179,8 +179,8 @@ def test_fast_path_matches_reference_implementation(tilted, rng):
         fast = ctrl.compute(com, comd)
         compared += 1
         assert np.allclose(fast.cop, ref.cop, atol=1e-12)
-        assert np.isclose(fast.lambda_, ref.lambda_, rtol=1e-12)
-        assert np.isclose(fast.omega, ref.omega, rtol=1e-12)
+        assert np.isclose(fast.lambda_i, ref.lambda_i, rtol=1e-12)
+        assert np.isclose(fast.omega_i, ref.omega_i, rtol=1e-12)
         assert np.allclose(fast.frame, ref.frame)
         assert np.isclose(fast.problem.init_omega_min, ref.problem.init_omega_min, rtol=1e-12, atol=1e-15)
         assert np.isclose(fast.problem.init_zbar_deriv, ref.problem.init_zbar_deriv, rtol=1e-12, atol=1e-15)
@@ -188,7 +188,7 @@ def test_fast_path_matches_reference_implementation(tilted, rng):
 
 
 def test_adaptive_cop_gain_recovers_more_and_matches_reference():
-    foot = vhip.Contact([0.0, 0.0, 0.0], shape=(0.12, 0.06))
+    foot = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
     paper = Stabilizer3D(foot, 0.8, LMIN, LMAX)
     adaptive = Stabilizer3D(foot, 0.8, LMIN, LMAX, cop_gain="adaptive")
     com = np.array([0.0, 0.0, 0.8])
@@ -219,9 +219,11 @@ def test_contract_names_at_top_level_and_column_inputs(tilted):
 def test_2d_still_above_the_contact_at_another_height_gets_rest_controls(flat):
     ctrl = Stabilizer2D(flat, 0.8, LMIN, LMAX)
     out = ctrl.compute(flat.position + np.array([0, 0, 0.7]), np.zeros(3))
-    assert out.at_rest and np.isclose(out.lambda_, G / 0.7)
-    tilted_low = vhip.Contact([0.3, 0.0, 0.0], vhip.rotation_from_rpy(0.0, -0.3, 0.0), shape=(0.12, 0.06))
-    with pytest.raises(vhip.StateError, match="above the contact point"):
+    assert out.at_rest and np.isclose(out.lambda_i, G / 0.7)
+    tilted_low = vhip.Contact(
+        [0.3, 0.0, 0.0], vhip.rotation_from_rpy(0.0, -0.3, 0.0), half_sizes=(0.12, 0.06)
+    )
+    with pytest.raises(vhip.StateError, match="above the contact surface and the contact point"):
         Stabilizer2D(tilted_low, 0.8, LMIN, LMAX).compute([0.0, 0.0, -0.01], [1.0, 0, 0])
 
 

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from conftest import PEER_DIR, load_peer_problem, peer_capture_problem
+from helpers import PEER_DIR, load_peer_problem, peer_capture_problem
 
 import vhip
 from vhip import SolutionStatus

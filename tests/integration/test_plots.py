@@ -1,8 +1,6 @@
-"""Figures, animation and the ``vhip plan`` pieces run headless and write non-empty files."""
+"""Figures, animation and ``vhip plan`` run headless and write non-empty files."""
 
 from __future__ import annotations
-
-import argparse
 
 import numpy as np
 import pytest
@@ -11,11 +9,16 @@ matplotlib = pytest.importorskip("matplotlib")
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from vhip import plots  # noqa: E402
-from vhip.plans import plan_stabilizer  # noqa: E402
+import vhip  # noqa: E402
+from vhip import viz as plots  # noqa: E402
+from vhip.cli import main  # noqa: E402
+from vhip.control import Stabilizer3D  # noqa: E402
+from vhip.control.plan import plan_stabilizer  # noqa: E402
 from vhip.scenarios import push_recovery  # noqa: E402
 from vhip.simulation import simulate  # noqa: E402
-from vhip.stabilizers import Stabilizer3D  # noqa: E402
+from vhip.viz.animation import animate_run  # noqa: E402
+
+pytestmark = pytest.mark.integration
 
 
 @pytest.fixture(scope="module")
@@ -71,52 +74,60 @@ def test_save_run_and_plan_figures(run, tmp_path):
     svg = tmp_path / "plan.svg"
     plots.save_plan_figure(controls, sc.com, sc.comd, ctrl.cop_gain, svg, contact=sc.contact)
     _non_empty(svg)
-    with pytest.raises(ValueError, match="extension"):
+    with pytest.raises(vhip.RenderError, match=r"must end with one of \.png"):
         plots.save_run_figure(result, tmp_path / "run.txt")
-    with pytest.raises(ValueError, match="contact"):
-        plots.save_plan_figure(controls, sc.com, sc.comd, 2.0, tmp_path / "p.png")
+    with pytest.raises(vhip.RenderError, match="does not exist"):
+        plots.save_run_figure(result, tmp_path / "missing" / "run.png")
 
 
 @pytest.mark.parametrize("ext", ["gif", "mp4"])
-def test_animation_writes_a_file(run, tmp_path, ext, capsys):
+def test_animation_writes_a_file(run, tmp_path, ext, capsys, monkeypatch):
     pytest.importorskip("PIL" if ext == "gif" else "imageio_ffmpeg")
-    from vhip.animation import animate_run
-
+    monkeypatch.setenv("VHIP_PROGRESS", "1")  # show the bar although stderr is not a terminal
     path = tmp_path / f"run.{ext}"
     animate_run(run[3], path, fps=10, size=(2.4, 1.8), dpi=50, max_frames=5)
     _non_empty(path)
-    assert "5/5 frames" in capsys.readouterr().err
+    assert "5/5" in capsys.readouterr().err
     if ext == "gif":
         from PIL import Image
 
         with Image.open(path) as gif:
             assert gif.n_frames == 5
+            delays = []
+            for k in range(gif.n_frames):
+                gif.seek(k)
+                delays.append(gif.info["duration"])
+        assert sum(delays) == 500  # 5 frames at 10 fps: real time
+
+
+def test_gif_plays_in_real_time_at_30_fps(run, tmp_path):
+    pytest.importorskip("PIL")
+    from PIL import Image
+
+    path = tmp_path / "run.gif"
+    animate_run(run[3], path, fps=30, size=(1.6, 1.2), dpi=40, max_frames=30, progress=False)
+    with Image.open(path) as gif:
+        total = 0
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            total += gif.info["duration"]
+    assert gif.n_frames == 30 and total == 1000  # 30 frames of 1/30 s, not 30 x 30 ms
 
 
 def test_animation_rejects_bad_output(run, tmp_path):
-    from vhip.animation import animate_run
-
-    with pytest.raises(ValueError, match="extension"):
+    with pytest.raises(vhip.RenderError, match=r"\.mp4, \.gif"):
         animate_run(run[3], tmp_path / "run.avi")
-    with pytest.raises(ValueError, match="fps"):
+    with pytest.raises(vhip.RenderError, match="fps"):
         animate_run(run[3], tmp_path / "run.gif", fps=0)
 
 
-def _plan_args(*argv: str) -> argparse.Namespace:
-    parser = argparse.ArgumentParser()
-    plots.add_plan_arguments(parser)
-    return parser.parse_args(list(argv))
-
-
-def test_run_plan_saves_the_figure(tmp_path, capsys):
+def test_plan_command_saves_the_figure(tmp_path, capsys):
     out = tmp_path / "plan.png"
-    assert plots.run_plan(_plan_args("--output", str(out))) == 0
+    assert main(["plan", "--output", str(out), "--closed-loop", "0"]) == 0
     _non_empty(out)
     assert "saved" in capsys.readouterr().out
     out2 = tmp_path / "plan2.png"
-    args = _plan_args("--comd", "0.9", "-0.5", "0.2", "--closed-loop", "1.0")
-    args.output = str(out2)
-    assert plots.run_plan(args) == 0
+    assert main(["plan", "--comd", "0.9", "-0.5", "0.2", "--closed-loop", "1.0", "-o", str(out2)]) == 0
     _non_empty(out2)
 
 
@@ -127,16 +138,20 @@ def test_run_plan_saves_the_figure(tmp_path, capsys):
         (("--target-height", "-1"), "--target-height"),
         (("--cop-gain", "1"), "--cop-gain"),
         (("--nb-steps", "1"), "--nb-steps"),
-        (("--output", "plan.bmp"), "extension"),
-        (("--output", "/nonexistent/dir/plan.png"), "directory"),
+        (("--output", "plan.bmp"), "must end with one of"),
+        (("--output", "/nonexistent/dir/plan.png"), "does not exist"),
         (("--com", "0", "0", "-0.5"), "com"),
         (("--comd", "30", "0", "0"), "capturable"),
+        (("--contact-rpy", "20", "0", "0"), "degrees"),
     ],
 )
-def test_run_plan_bad_values_raise_value_error(argv, match, tmp_path):
-    args = _plan_args(*argv)
-    if "--output" not in argv:
-        args.output = str(tmp_path / "plan.png")
-    with pytest.raises(ValueError, match=match) as info:
-        plots.run_plan(args)
-    assert "\n" not in str(info.value)
+def test_plan_command_bad_values_are_one_line_errors(argv, match, tmp_path, capsys):
+    argv = list(argv) if "--output" in argv else [*argv, "--output", str(tmp_path / "plan.png")]
+    try:
+        status = main(["plan", *argv])
+    except SystemExit as exc:  # argparse rejects the value itself
+        status = exc.code
+    assert status == 2
+    err = capsys.readouterr().err
+    assert err.startswith("vhip: error:") and err.count("\n") == 1 and match in err, err
+    assert not (tmp_path / "plan.png").exists()

@@ -10,6 +10,8 @@ import pytest
 
 from vhip.cli import main
 
+pytestmark = pytest.mark.integration
+
 
 def test_simulate_default(capsys, tmp_path):
     out = tmp_path / "run.json"

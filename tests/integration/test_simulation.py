@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 import vhip
-from vhip.sampling import sample_state
-from vhip.scenarios import push_recovery
+from vhip.control import Stabilizer2D, Stabilizer3D
+from vhip.scenarios import push_recovery, sample_state
 from vhip.simulation import Push, simulate
-from vhip.stabilizers import Stabilizer2D, Stabilizer3D
+
+pytestmark = pytest.mark.integration
 
 G = 9.81
 LMIN, LMAX = 0.1 * G, 2 * G
@@ -23,12 +24,12 @@ def test_section_v_sampler_runs_come_to_rest_within_bounds(cls):
         ctrl = cls(state.contact, 0.8, LMIN, LMAX)
         # the paper's protocol: runs end within 2 mm of the rest point
         result = simulate(ctrl, state.com, state.comd, dt=0.03, duration=6.0, stop_at_rest=True)
-        m = result.metrics()
+        m = result.metrics
         assert m["came_to_rest"], m["failure"]
         assert m["lambda_within_bounds"]
-        assert np.all(result.lambda_ >= LMIN - 1e-9) and np.all(result.lambda_ <= LMAX + 1e-9)
+        assert np.all(result.lambda_i >= LMIN - 1e-9) and np.all(result.lambda_i <= LMAX + 1e-9)
         assert m["cop_margin"] >= -1e-9
-        assert np.all(np.isfinite(result.cop)) and np.all(np.isfinite(result.lambda_))
+        assert np.all(np.isfinite(result.cop)) and np.all(np.isfinite(result.lambda_i))
 
 
 def test_3d_stays_at_rest_after_converging():
@@ -43,7 +44,7 @@ def test_default_scenario_recovers_with_height_variation():
     sc = push_recovery(gravity=G)
     ctrl = Stabilizer3D(sc.contact, sc.target_height, *sc.lambda_bounds)
     result = simulate(ctrl, sc.com, sc.comd, dt=0.03, duration=4.0)
-    m = result.metrics()
+    m = result.metrics
     assert np.isclose(np.linalg.norm(sc.comd), 1.4, atol=0.02)
     assert m["came_to_rest"] and m["time_to_rest"] < 3.5
     assert 0.05 < m["height_variation"] < 0.2
@@ -51,7 +52,7 @@ def test_default_scenario_recovers_with_height_variation():
 
 
 def test_pushes_are_velocity_impulses():
-    contact = vhip.Contact([0.0, 0.0, 0.0], shape=(0.12, 0.06))
+    contact = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = Stabilizer3D(contact, 0.8, LMIN, LMAX)
     com, comd = np.array([0.0, 0.0, 0.8]), np.zeros(3)
     quiet = simulate(ctrl, com, comd, dt=0.03, duration=1.0)
@@ -68,7 +69,7 @@ def test_pushes_are_velocity_impulses():
 
 
 def test_failure_is_recorded_not_raised():
-    contact = vhip.Contact([0.3, 0.0, 0.0], shape=(0.12, 0.06))
+    contact = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = Stabilizer3D(contact, 0.8, LMIN, LMAX)
     result = simulate(ctrl, [0, 0, 0.8], [5.0, 0.0, -2.0], duration=1.0)
     assert result.failure and "no capture solution" in result.failure
@@ -88,7 +89,7 @@ def test_result_json_roundtrip(tmp_path):
 
 
 def test_simulate_rejects_bad_arguments():
-    contact = vhip.Contact([0.3, 0.0, 0.0], shape=(0.12, 0.06))
+    contact = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = Stabilizer3D(contact, 0.8, LMIN, LMAX)
     with pytest.raises(ValueError, match="dt"):
         simulate(ctrl, [0, 0, 0.8], [1, 0, 0], dt=0.0)
@@ -97,7 +98,7 @@ def test_simulate_rejects_bad_arguments():
 
 
 def test_pushes_as_pairs_and_bad_pushes():
-    contact = vhip.Contact([0.0, 0.0, 0.0], shape=(0.12, 0.06))
+    contact = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = Stabilizer3D(contact, 0.8, LMIN, LMAX)
     com = np.array([0.0, 0.0, 0.8])
     a = simulate(ctrl, com, np.zeros(3), duration=1.0, pushes=[(0.3, (0.05, 0.0, 0.0))])

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import quad
 
-from vhip.boundedness import (
+from vhip.problem.boundedness import (
     boundedness_integral,
     boundedness_residual,
     lambdas_from_phi,

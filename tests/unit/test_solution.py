@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import vhip
-from vhip.pendulum import integrate
+from vhip.model import integrate
 
 G = 9.81
 

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import itertools
-from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
 import vhip
-from vhip.plans import (
+from vhip.control import Controller, Controls, Stabilizer2D, Stabilizer3D
+from vhip.control.plan import (
     Plan,
     convergent_manifold_residuals,
     cop_fraction,
@@ -17,10 +17,10 @@ from vhip.plans import (
     plan_stabilizer,
     plan_trajectory,
 )
-from vhip.sampling import sample_state
-from vhip.scenarios import push_recovery
+from vhip.scenarios import push_recovery, sample_state
 from vhip.simulation import simulate
-from vhip.stabilizers import Stabilizer2D, Stabilizer3D
+
+pytestmark = pytest.mark.integration
 
 G = 9.81
 LMIN, LMAX = 0.1 * G, 2 * G
@@ -133,28 +133,20 @@ def test_3d_plan_matches_fine_zero_order_hold_substeps():
     assert np.max(np.abs(v - plan.comd[i])) < 1e-6
 
 
-@dataclass
-class _Replayed:
-    cop: np.ndarray
-    lambda_: float
-    omega: float
-    solution: None = None
-
-
-class _Replay:
+class _Replay(Controller):
     """Open-loop controller: replays a plan's lambda(t) and CoP(t), averaged over each cycle."""
 
     def __init__(self, ctrl: Stabilizer2D | Stabilizer3D, controls, dt: float) -> None:
         self.contact = ctrl.contact
-        self.target_height = ctrl.target_height
         self.gravity = ctrl.gravity
+        self.limits = ctrl.limits
         self.sol = controls.solution
         self.cop_i = controls.cop
         self.k = getattr(ctrl, "cop_gain", None)
         self.dt = dt
         self.cycle = 0
 
-    def compute(self, com, comd) -> _Replayed:
+    def compute(self, com, comd) -> Controls:
         a = self.cycle * self.dt
         b = a + self.dt
         self.cycle += 1
@@ -167,7 +159,14 @@ class _Replay:
             u = a + self.dt * (np.arange(32) + 0.5) / 32
             f = cop_fraction(self.sol, u, self.k).mean()
             cop = self.contact.position + f * (self.cop_i - self.contact.position)
-        return _Replayed(cop=cop, lambda_=lam, omega=float(self.sol.omega_from_t(a)))
+        return Controls(
+            cop=cop,
+            lambda_i=lam,
+            omega_i=float(self.sol.omega_from_t(a)),
+            com=com,
+            contact=self.contact,
+            gravity=self.gravity,
+        )
 
 
 @pytest.mark.parametrize("dim", ["2d", "3d"])
@@ -181,14 +180,14 @@ def test_plan_matches_simulator_open_loop_playback(dim):
         assert result.failure is None
         times = np.append(result.t, result.final_time)
         plan = plan_trajectory(controls, com, comd, times, G, getattr(ctrl, "cop_gain", None), ctrl.contact)
-        assert np.allclose(plan.lambda_[:-1], result.lambda_, atol=LMAX)  # same sequence, sanity
+        assert np.allclose(plan.lambda_[:-1], result.lambda_i, atol=LMAX)  # same sequence, sanity
         errors.append(np.max(np.abs(plan.com - result.com)))
     # cycle-averaged playback is second order in dt: error / 4 when dt / 2, within 0.1 mm at 2 ms
     assert errors[1] < 1e-4 and errors[1] < 0.35 * errors[0] + 1e-12, errors
 
 
 def test_rest_controls_give_a_static_plan():
-    contact = vhip.Contact([0.1, 0.0, 0.0], shape=(0.12, 0.06))
+    contact = vhip.Contact([0.1, 0.0, 0.0], half_sizes=(0.12, 0.06))
     ctrl = Stabilizer3D(contact, 0.8, LMIN, LMAX)
     com = contact.position + np.array([0.0, 0.0, 0.8])
     controls, plan = plan_stabilizer(ctrl, com, np.zeros(3), np.linspace(0.0, 2.0, 11))
@@ -197,14 +196,12 @@ def test_rest_controls_give_a_static_plan():
     assert np.allclose(plan.lambda_, G / 0.8)
 
 
-def test_bad_arguments_raise_value_error():
+def test_bad_arguments_raise_plan_errors():
     ctrl, com, comd = _states_3d()[0]
     controls = ctrl.compute(com, comd)
-    with pytest.raises(ValueError, match="contact"):
-        plan_trajectory(controls, com, comd, [0.0, 1.0], G, cop_gain=2.0)
-    with pytest.raises(ValueError, match="cop_gain"):
+    with pytest.raises(vhip.PlanError, match="cop_gain"):
         plan_trajectory(controls, com, comd, [0.0, 1.0], G, cop_gain=0.5, contact=ctrl.contact)
-    with pytest.raises(ValueError, match="times"):
+    with pytest.raises(vhip.PlanError, match="times"):
         plan_trajectory(controls, com, comd, [1.0, 0.5], G, cop_gain=2.0, contact=ctrl.contact)
-    with pytest.raises(ValueError, match="times"):
+    with pytest.raises(vhip.PlanError, match="times"):
         plan_trajectory(controls, com, comd, [np.nan], G, cop_gain=2.0, contact=ctrl.contact)

@@ -1,0 +1,5 @@
+"""``python -m vhip.cli`` (same as ``python -m vhip``)."""
+
+from . import main
+
+raise SystemExit(main())

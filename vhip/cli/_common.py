@@ -1,0 +1,217 @@
+"""Shared pieces of the command line: the parser, value types and the model options.
+
+Conventions (stated in every ``--help``): vectors are in the world frame,
+angles in radians, lengths in metres; the foot is given by its half-sizes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Callable
+from typing import Any
+
+from ..exceptions import ProblemError
+from ..model.contact import check_rpy
+from ..scenarios import paper
+
+G = 9.81
+#: The paper's stiffness bounds [0.1 g, 2 g] [s^-2]
+LAMBDA_BOUNDS = (0.1 * G, 2.0 * G)
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line ``vhip: error: ...`` and exit status 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        sys.stderr.write(f"vhip: error: {message}\n")
+        raise SystemExit(2)
+
+
+class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """Shows defaults (rounded, and not when there is none) and keeps the description's line breaks."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        if action.default in (None, [], False, argparse.SUPPRESS) or "(default" in (action.help or ""):
+            return action.help
+        return super()._get_help_string(action)
+
+    def _expand_help(self, action: argparse.Action) -> str:
+        default = action.default
+        if isinstance(default, (list, tuple)):
+            action = argparse.Action(
+                action.option_strings,
+                action.dest,
+                default=" ".join(f"{v:.6g}" if isinstance(v, float) else str(v) for v in default),
+                help=action.help,
+            )
+        elif isinstance(default, float):
+            action = argparse.Action(
+                action.option_strings, action.dest, default=f"{default:.6g}", help=action.help
+            )
+        return super()._expand_help(action)
+
+
+def number(
+    low: float | None = None, high: float | None = None, strict: bool = False
+) -> Callable[[str], float]:
+    """An argparse type: a finite number within optional bounds (``strict``: low excluded)."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"{text!r} must be finite")
+        if low is not None and (value < low or (strict and value == low)):
+            raise argparse.ArgumentTypeError(f"{text!r} must be {'>' if strict else '>='} {low:g}")
+        if high is not None and value > high:
+            raise argparse.ArgumentTypeError(f"{text!r} must be <= {high:g}")
+        return value
+
+    return parse
+
+
+def count(low: int = 1, high: int | None = None) -> Callable[[str], int]:
+    """An argparse type: an integer within bounds."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if value < low or (high is not None and value > high):
+            raise argparse.ArgumentTypeError(f"{text!r} must be between {low} and {high}")
+        return value
+
+    return parse
+
+
+def gain(text: str) -> float | str:
+    """``adaptive`` or a finite number > 1."""
+    if text == "adaptive":
+        return text
+    value = number()(text)
+    if not value > 1.0:
+        raise argparse.ArgumentTypeError(f"{text!r} must be > 1 or 'adaptive'")
+    return value
+
+
+def add_model_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options that choose the stabilizer, its contact and its limits (``simulate`` and ``plan``)."""
+    group = parser.add_argument_group("stabilizer and contact (world frame, metres, radians)")
+    group.add_argument(
+        "--controller",
+        choices=("3d", "2d"),
+        default="3d",
+        help="3d: Problem 2 (CoP and height); 2d: Problem 1 (CoP fixed, sagittal state)",
+    )
+    group.add_argument(
+        "--contact-position",
+        nargs=3,
+        type=number(),
+        metavar=("X", "Y", "Z"),
+        default=paper.CONTACT_POSITION,
+        help="foothold position [m]",
+    )
+    group.add_argument(
+        "--contact-rpy",
+        nargs=3,
+        type=number(),
+        metavar=("ROLL", "PITCH", "YAW"),
+        default=paper.CONTACT_RPY,
+        help="foothold roll, pitch, yaw [rad]",
+    )
+    group.add_argument(
+        "--foot-half-sizes",
+        nargs=2,
+        type=number(0.0, strict=True),
+        metavar=("HALF_LENGTH", "HALF_WIDTH"),
+        default=paper.FOOT,
+        help="half-length and half-width of the rectangular foot [m]",
+    )
+    group.add_argument(
+        "--target-height",
+        nargs="+",
+        type=number(0.0, strict=True),
+        metavar="Z",
+        default=[paper.TARGET_HEIGHT],
+        help="stationary CoM height above the contact point [m], or a range Z_MIN Z_MAX",
+    )
+    group.add_argument(
+        "--lambda-bounds",
+        nargs=2,
+        type=number(0.0, strict=True),
+        metavar=("MIN", "MAX"),
+        default=LAMBDA_BOUNDS,
+        help="leg stiffness bounds [s^-2] (the paper's 0.1 g and 2 g)",
+    )
+    group.add_argument(
+        "--cop-gain",
+        type=gain,
+        default=2.0,
+        help="CoP gain k > 1 of Eq. (42) (the paper's 2), or 'adaptive' (recovers more)",
+    )
+    group.add_argument(
+        "--cop-margin",
+        type=number(0.0),
+        default=0.0,
+        help="distance kept between the CoP and the foot's edges [m]",
+    )
+    group.add_argument(
+        "--nb-steps", type=count(2, 1000), default=10, help="grid size N of the capture problem"
+    )
+    group.add_argument("--solver", default=None, help="capture-problem backend (dedicated, ipopt)")
+
+
+def target_height(args: argparse.Namespace) -> float | tuple[float, float]:
+    """The ``--target-height`` value: a height or a (z_min, z_max) pair [m]."""
+    values = list(args.target_height)
+    if len(values) == 1:
+        return values[0]
+    if len(values) == 2 and values[0] <= values[1]:
+        return (values[0], values[1])
+    raise ProblemError("--target-height", values, "give one height or Z_MIN Z_MAX with Z_MIN <= Z_MAX [m]")
+
+
+def contact_of(args: argparse.Namespace) -> Any:
+    """The foothold of the model options (angles checked: radians, not degrees)."""
+    from ..model.contact import Contact
+
+    rpy = check_rpy(args.contact_rpy, "--contact-rpy")
+    return Contact.from_rpy(args.contact_position, rpy, half_sizes=tuple(args.foot_half_sizes))
+
+
+def stabilizer_of(args: argparse.Namespace, contact: Any, **kwargs: Any) -> Any:
+    """The stabilizer of the model options."""
+    from ..control.factory import make_stabilizer
+
+    lmin, lmax = args.lambda_bounds
+    return make_stabilizer(
+        args.controller, contact, target_height(args), lmin, lmax, cop_gain=args.cop_gain,
+        nb_steps=args.nb_steps, solver=args.solver, gravity=G, cop_margin=args.cop_margin, **kwargs,
+    )  # fmt: skip
+
+
+def fmt(value: float | None, spec: str = ".2f", missing: str = "-") -> str:
+    """A number formatted, or ``missing`` for None and non-finite values (never 'nan' or 'inf')."""
+    if value is None or not math.isfinite(value):
+        return missing
+    return format(value, spec)
+
+
+__all__ = [
+    "LAMBDA_BOUNDS",
+    "HelpFormatter",
+    "Parser",
+    "add_model_arguments",
+    "contact_of",
+    "count",
+    "fmt",
+    "gain",
+    "number",
+    "stabilizer_of",
+    "target_height",
+]

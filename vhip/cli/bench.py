@@ -1,0 +1,49 @@
+"""``vhip bench``: the solver benchmark on the paper's Section V protocol."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from ..viz.video import check_output
+from ._common import count
+
+DESCRIPTION = """\
+Benchmark the capture-problem solvers on the paper's Section V protocol (225 launches; --quick: 12):
+every backend on the same recorded problems, alternating, plus Stabilizer3D.compute, the per-cycle
+problem update, the batch API, time against N and the first call in a fresh process. Reports medians
+and ratios measured in the same run (the machine is shared: absolute times vary between runs).
+"""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``vhip bench``."""
+    parser.add_argument("--quick", action="store_true", help="12 launches, about half a minute")
+    parser.add_argument(
+        "--launches", type=count(1, 100_000), default=None, help="sampler launches (default 225)"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the sampler")
+    parser.add_argument("--json", metavar="FILE.json", help="save the results as JSON")
+    parser.add_argument("--markdown", metavar="FILE.md", help="save the table as Markdown")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``vhip bench``; returns 0."""
+    from ..analysis.bench import run_benchmark
+
+    if args.json:
+        check_output(args.json, (".json",), "--json")
+    if args.markdown:
+        check_output(args.markdown, (".md",), "--markdown")
+    results = run_benchmark(quick=args.quick, launches=args.launches, seed=args.seed)
+    print(results["markdown"], end="")
+    if args.json:
+        with open(args.json, "w", encoding="utf-8") as handle:
+            json.dump(results, handle, indent=1)
+    if args.markdown:
+        with open(args.markdown, "w", encoding="utf-8") as handle:
+            handle.write(results["markdown"])
+    return 0
+
+
+__all__ = ["DESCRIPTION", "add_arguments", "run"]

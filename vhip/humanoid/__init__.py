@@ -1,0 +1,1 @@
+"""Humanoid demos (placeholder until the humanoid branch is merged)."""

@@ -1,0 +1,151 @@
+r"""Animation of a closed-loop run: the pendulum's leg over the contact polygon(s).
+
+Each frame shows the contact polygons, the leg from the current CoP to the
+CoM, the CoM trace so far, the CoP trace, and the current stiffness
+:math:`\lambda` [s^-2] and time [s] as text. Frames are drawn with
+matplotlib's Agg canvas (no pyplot, no display) and written by
+:class:`vhip.viz.video.VideoWriter` (mp4 or gif, real-time playback).
+
+Frames are sampled at ``fps`` in simulated time; within a control cycle the
+state is the exact pendulum motion under the cycle's controls, with the
+run's recorded pushes applied at their times.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from .._optional import require
+from .._progress import progress as progress_bar
+from ..exceptions import RenderError
+from ..model.pendulum import integrate_unchecked
+from ..simulation.result import SimulationResult
+from .run_plots import draw_polygon_3d, set_limits_3d
+from .style import COLORS
+from .video import VideoWriter, check_output
+
+
+def frame_states(
+    result: SimulationResult, times: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """CoM [m], CoP [m] and stiffness [s^-2] of a run at arbitrary times [s].
+
+    Args:
+        result: A closed-loop run with at least one cycle.
+        times: Times [s] within ``[0, result.final_time]``.
+
+    Returns:
+        CoM positions (n x 3), CoPs (n x 3) and stiffnesses (n,).
+    """
+    if len(result.t) == 0:
+        raise RenderError("the run has no control cycle to animate")
+    g = result.gravity
+    coms = np.empty((len(times), 3))
+    cops = np.empty((len(times), 3))
+    lambdas = np.empty(len(times))
+    for n, t in enumerate(times):
+        i = int(np.clip(np.searchsorted(result.t, t, side="right") - 1, 0, len(result.t) - 1))
+        t0 = float(result.t[i])
+        tau = float(np.clip(t - t0, 0.0, result.dt))
+        cop, lam = result.cop[i], float(result.lambda_i[i])
+        c, v = result.com[i].copy(), result.comd[i].copy()
+        now = 0.0
+        for push in result.pushes:  # pushes inside this cycle, before the frame
+            if t0 < push.time < t0 + tau:
+                c, v = integrate_unchecked(c, v, cop, lam, push.time - t0 - now, g)
+                v = v + np.asarray(push.delta_velocity)
+                now = push.time - t0
+        coms[n], _ = integrate_unchecked(c, v, cop, lam, tau - now, g)
+        cops[n] = cop
+        lambdas[n] = lam
+    return coms, cops, lambdas
+
+
+def animate_run(
+    result: SimulationResult,
+    path: str | os.PathLike[str],
+    fps: float = 30,
+    progress: bool = True,
+    size: tuple[float, float] = (6.4, 4.8),
+    dpi: int = 100,
+    max_frames: int | None = None,
+    elev: float = 20.0,
+    azim: float = -60.0,
+) -> str:
+    r"""Render a run to an ``.mp4`` or ``.gif`` file.
+
+    Args:
+        result: A closed-loop run (from :func:`vhip.simulation.simulate`).
+        path: Output file; the extension picks the format (``.mp4`` or ``.gif``).
+        fps: Frames per second [1/s]; playback is in real (simulated) time.
+        progress: Show a progress bar (on a terminal).
+        size: Figure size [in]; pixels are ``size * dpi``.
+        dpi: Dots per inch.
+        max_frames: Render at most this many frames (from the start).
+        elev: Camera elevation [deg].
+        azim: Camera azimuth [deg].
+
+    Returns:
+        The path written.
+
+    Raises:
+        RenderError: Bad path or fps, a run with no cycle, or an encoder error.
+    """
+    text = check_output(path)
+    if not (math.isfinite(fps) and fps > 0):
+        raise RenderError(f"fps={fps!r}: must be finite and > 0")
+    if len(result.t) == 0:
+        raise RenderError("the run has no control cycle to animate")
+    count = max(1, math.floor(result.final_time * fps + 1e-9) + 1)
+    if max_frames is not None:
+        count = max(1, min(count, int(max_frames)))
+    times = np.minimum(np.arange(count) / fps, result.final_time)
+    coms, cops, lambdas = frame_states(result, times)
+    require("matplotlib")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    width_px, height_px = round(size[0] * dpi), round(size[1] * dpi)
+    fig = Figure(figsize=(width_px / dpi, height_px / dpi), dpi=dpi)
+    canvas = FigureCanvasAgg(fig)
+    ax: Any = fig.add_subplot(projection="3d")
+    fig.subplots_adjust(left=0.0, right=0.96, bottom=0.07, top=0.93)
+    for contact in result.contacts:
+        draw_polygon_3d(ax, contact)
+    ax.plot(*result.rest_point, "*", color="k", ms=8, label="rest point")
+    outline = np.vstack([result.com, result.cop, *[c.world_vertices for c in result.contacts]])
+    set_limits_3d(ax, outline, 1.2)
+    ax.view_init(elev=elev, azim=azim)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    (trace,) = ax.plot([], [], [], color=COLORS["com"], lw=1.8, label="CoM trace")
+    (cop_trace,) = ax.plot([], [], [], color=COLORS["cop"], lw=1.2, label="CoP trace")
+    (leg,) = ax.plot([], [], [], color="0.2", lw=2.5, label="leg (CoP to CoM)")
+    (mass,) = ax.plot([], [], [], "o", color=COLORS["com"], ms=10)
+    (foot,) = ax.plot([], [], [], "o", color=COLORS["cop"], ms=5)
+    ax.legend(fontsize="x-small", loc="upper left")
+    label = fig.text(0.98, 0.97, "", ha="right", va="top", fontsize="small")
+    fig.suptitle("VHIP push recovery (vertical axis not to scale)", fontsize="medium", x=0.02, ha="left")
+    with VideoWriter(text, fps) as writer:
+        for n in progress_bar(
+            range(count), desc="rendering", unit="frame", enabled=None if progress else False
+        ):
+            trace.set_data_3d(*coms[: n + 1].T)
+            cop_trace.set_data_3d(*cops[: n + 1].T)
+            leg.set_data_3d(*np.stack([cops[n], coms[n]]).T)
+            mass.set_data_3d([coms[n, 0]], [coms[n, 1]], [coms[n, 2]])
+            foot.set_data_3d([cops[n, 0]], [cops[n, 1]], [cops[n, 2]])
+            label.set_text(f"t = {times[n]:.2f} s\n$\\lambda$ = {lambdas[n]:.2f} s$^{{-2}}$")
+            canvas.draw()
+            rgba = np.asarray(canvas.buffer_rgba())
+            writer.write(rgba[:, :, :3])
+    return text
+
+
+__all__ = ["animate_run", "frame_states"]
