@@ -62,16 +62,25 @@ def uniform_grid(nb_steps: int) -> tuple[NDArray[np.float64], NDArray[np.float64
     return s, delta
 
 
+GRID_ROWS = ("s", "delta", "inv_delta", "cost_hessian_diagonal", "cost_hessian_band1", "cost_hessian_band2")
+"""Rows of :func:`packed_grid`, in order."""
+
+
 @lru_cache(maxsize=64)
 def packed_grid(nb_steps: int) -> NDArray[np.float64]:
-    """Rows ``s`` (N + 1 values) and ``delta`` (N values, then 0) in one read-only 2 x (N + 1) array.
+    """The grid as the kernels take it: one read-only array of :data:`GRID_ROWS`, N + 1 columns.
 
-    The form the kernels take the grid in (one argument).
+    Row 0 is ``s`` (N + 1 values); rows 1 and 2 are ``delta`` and ``1 / delta``
+    (N values, then 0); rows 3-5 the bands of the Hessian of the cost (32) in
+    :math:`\\varphi_1..\\varphi_N` (:func:`stiffness_variation_hessian`),
+    which depends on the grid only.
     """
     s, delta = uniform_grid(nb_steps)
-    grid = np.zeros((2, nb_steps + 1))
+    grid = np.zeros((len(GRID_ROWS), nb_steps + 1))
     grid[0] = s
     grid[1, :nb_steps] = delta
+    grid[2, :nb_steps] = 1.0 / delta
+    stiffness_variation_hessian(np.ascontiguousarray(delta), grid[3], grid[4], grid[5])
     grid.setflags(write=False)
     return grid
 
@@ -146,6 +155,7 @@ def stiffness_variation_cost(phi: NDArray[np.float64], delta: NDArray[np.float64
 
 
 __all__ = [
+    "GRID_ROWS",
     "MAX_NB_STEPS",
     "boundedness_integral",
     "boundedness_residual",
@@ -154,8 +164,38 @@ __all__ = [
     "packed_grid",
     "phi_from_lambdas",
     "stiffness_variation_cost",
+    "stiffness_variation_hessian",
     "uniform_grid",
 ]
+
+
+@jit
+def stiffness_variation_hessian(delta, hd, h1, h2):
+    r"""Pentadiagonal Hessian :math:`2 J^T J` of the cost (32) in :math:`\varphi_1..\varphi_N`.
+
+    The cost is :math:`\|J \varphi\|^2`; row j of J is :math:`\varphi_{j-1} / \Delta_{j-1} -
+    (1 / \Delta_j + 1 / \Delta_{j-1}) \varphi_j + \varphi_{j+1} / \Delta_j`. ``hd``, ``h1``,
+    ``h2`` receive the diagonal and the first and second upper bands (0-based variable indices).
+    """
+    n = delta.shape[0]
+    for i in range(n):
+        hd[i] = 0.0
+        h1[i] = 0.0
+        h2[i] = 0.0
+    for j in range(1, n):
+        cm = 1.0 / delta[j - 1]
+        c0 = -(1.0 / delta[j] + 1.0 / delta[j - 1])
+        cp = 1.0 / delta[j]
+        a = j - 2  # variable indices (0-based): phi_{j-1} -> j-2, phi_j -> j-1, phi_{j+1} -> j
+        b = j - 1
+        c = j
+        if a >= 0:
+            hd[a] += 2.0 * cm * cm
+            h1[a] += 2.0 * cm * c0
+            h2[a] += 2.0 * cm * cp
+        hd[b] += 2.0 * c0 * c0
+        h1[b] += 2.0 * c0 * cp
+        hd[c] += 2.0 * cp * cp
 
 
 @warmup("boundedness condition")

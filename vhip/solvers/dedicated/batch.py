@@ -52,7 +52,6 @@ def _solve_many(
     m = lmin.shape[0]
     n = grid.shape[1] - 1
     delta = grid[1, :n]
-    s = grid[0]
     nb_chunks = (m + CHUNK - 1) // CHUNK
     warm = np.empty(0)
     for c in prange(nb_chunks):
@@ -71,7 +70,7 @@ def _solve_many(
                 out_code[i] = code
                 continue
             code, it, cost, _, _ = optimize_rows(
-                delta, s, lo, hi, alpha, beta, warm, max_iter, out_phi[i], out_lambdas[i], ws, iws
+                grid, lo, hi, alpha, beta, warm, max_iter, out_phi[i], out_lambdas[i], ws, iws
             )
             out_code[i] = code
             out_cost[i] = cost

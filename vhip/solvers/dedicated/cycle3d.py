@@ -106,7 +106,6 @@ def cycle3d(com, comd, spec, A, b, grid, warm, out):
     p = spec[0]
     n = grid.shape[1] - 1
     delta = grid[1, :n]
-    s = grid[0]
     phi = out[: n + 1]
     lambdas = out[n + 1 :]
     origin = p.origin
@@ -202,7 +201,7 @@ def cycle3d(com, comd, spec, A, b, grid, warm, out):
         if code != Code.FEASIBLE_VERDICT.value:
             continue
         code, it, cost, omega, lam = optimize_rows(
-            delta, s, lo, hi, alpha, beta, warm, p.max_iterations, phi, lambdas, ws, iws
+            grid, lo, hi, alpha, beta, warm, p.max_iterations, phi, lambdas, ws, iws
         )
         iters += it
         if code == Code.OPTIMAL.value or code == Code.FEASIBLE.value:

@@ -78,31 +78,6 @@ def _cost_grad(phi, inv_delta, grad, lam):
     return total
 
 
-@jit
-def _cost_hessian(delta, hd, h1, h2):
-    """Pentadiagonal Hessian 2 J^T J of the cost in phi[1..N] (0-based bands)."""
-    n = delta.shape[0]
-    for i in range(n):
-        hd[i] = 0.0
-        h1[i] = 0.0
-        h2[i] = 0.0
-    for j in range(1, n):
-        # row j of J: (1/d_{j-1}) phi_{j-1} - (1/d_j + 1/d_{j-1}) phi_j + (1/d_j) phi_{j+1}
-        cm = 1.0 / delta[j - 1]
-        c0 = -(1.0 / delta[j] + 1.0 / delta[j - 1])
-        cp = 1.0 / delta[j]
-        a = j - 2  # variable indices (0-based): phi_{j-1} -> j-2, phi_j -> j-1, phi_{j+1} -> j
-        b = j - 1
-        c = j
-        if a >= 0:
-            hd[a] += 2.0 * cm * cm
-            h1[a] += 2.0 * cm * c0
-            h2[a] += 2.0 * cm * cp
-        hd[b] += 2.0 * c0 * c0
-        h1[b] += 2.0 * c0 * cp
-        hd[c] += 2.0 * cp * cp
-
-
 @jit(inline="always")
 def _boundedness_derivatives(phi, delta, alpha, beta, grad, hd, h1):
     """h(phi) of Eq. (44), its gradient and its tridiagonal Hessian in phi[1..N].
@@ -468,7 +443,7 @@ def _activate_row(phi, act, order, clock, block_row, lo, hi, n):
 
 
 @jit
-def active_set_newton(phi, delta, lo, hi, alpha, beta, act, max_iter, ws, iws):
+def active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws):
     """Active-set Newton-Lagrange iterations from ``phi`` (a point of the polytope), in place.
 
     ``act[r]`` is 0 (inactive), -1 / +1 (at lower / upper bound) or 2
@@ -476,17 +451,15 @@ def active_set_newton(phi, delta, lo, hi, alpha, beta, act, max_iter, ws, iws):
     :func:`workspace`). Returns ``(code, iterations)``: OPTIMAL, FAILURE, or
     ITERATION_LIMIT.
     """
-    n = delta.shape[0]
-    fhd, fh1, fh2, gf, gh, hhd, hh1, work = ws[0], ws[1], ws[2], ws[3], ws[4], ws[5], ws[6], ws[7]
+    n = grid.shape[1] - 1
+    delta, inv_delta = grid[1, :n], grid[2, :n]
+    fhd, fh1, fh2 = grid[3], grid[4], grid[5]  # cost Hessian bands, fixed for the grid
+    gf, gh, hhd, hh1, work = ws[3], ws[4], ws[5], ws[6], ws[7]
     rd, re1, re2, l0, l1, l2, gr, hr = ws[8], ws[9], ws[10], ws[11], ws[12], ws[13], ws[14], ws[15]
     x, z, dv, d, trial, gy = ws[16], ws[17], ws[18], ws[19], ws[20], ws[22]
     rows = ws[21]
-    inv_delta = ws[23, :n]
-    for j in range(n):
-        inv_delta[j] = 1.0 / delta[j]
     blk, red, order = iws[0], iws[1], iws[2]
     order[:] = 0
-    _cost_hessian(delta, fhd, fh1, fh2)
     clock = 1  # order in which rows entered the working set
     mu = 0.0
     rho = 1.0
@@ -564,7 +537,7 @@ def _initial_point(delta, s, lo, hi, alpha, beta, phi, act, ws):
     """Starting point of the iterations, and its working set (the equality rows).
 
     phi_1 mid-range, then a constant stiffness chosen so that h = 0 when the
-    rows allow it (a 1-D root on that family of profiles, to 1e-9 s; the
+    rows allow it (a 1-D root on that family of profiles, to 1e-6 s; the
     Newton steps polish it), else the constant profile clipped into the rows.
     """
     n = delta.shape[0]
@@ -577,7 +550,7 @@ def _initial_point(delta, s, lo, hi, alpha, beta, phi, act, ws):
     if lam_lo <= lam_hi:
         _profile(p1, lam_lo, s, ws[_W_SEG_A])
         _profile(p1, lam_hi, s, ws[_W_SEG_B])
-        _root_on_segment(ws[_W_SEG_A], ws[_W_SEG_B], delta, alpha, beta, phi, 1e-9, 6)
+        _root_on_segment(ws[_W_SEG_A], ws[_W_SEG_B], delta, alpha, beta, phi, 1e-6, 4)
         return
     lam = p1 / delta[0]
     p_n = min(max(p1 + lam * rest, lo[n]), hi[n])
@@ -631,11 +604,11 @@ def workspace(n):
 
 
 @jit
-def optimize_rows(delta, s, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, ws, iws):
+def optimize_rows(grid, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, ws, iws):
     """Optimise a problem whose exact verdict (:func:`check_rows`) said feasible.
 
     Args:
-        delta, s: Grid steps (N) and points (N + 1).
+        grid: Packed grid (:func:`vhip.problem.boundedness.packed_grid`).
         lo, hi: Row bounds (:func:`vhip.problem.polytope.fill_rows`).
         alpha, beta: :math:`\\bar{z}_i / g` [s^2] and :math:`\\dot{\\bar{z}}_i / g` [s].
         warm: Initial guess (N + 1 values) or an empty array.
@@ -647,14 +620,15 @@ def optimize_rows(delta, s, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, w
         ``(code, iterations, cost, omega_i, lambda_i)`` (cost, omega_i and
         lambda_i are 0 when not found).
     """
-    n = delta.shape[0]
+    n = grid.shape[1] - 1
+    delta, s = grid[1, :n], grid[0]
     phi_min, phi_max, feas = ws[_W_PHI_MIN], ws[_W_PHI_MAX], ws[_W_FEAS]
     rows = ws[21]
     act = iws[3]
     _initial_point(delta, s, lo, hi, alpha, beta, phi, act, ws)
     if warm.shape[0] == n + 1 and not _warm_point(warm, lo, hi, phi):
         _initial_point(delta, s, lo, hi, alpha, beta, phi, act, ws)
-    code, iters = active_set_newton(phi, delta, lo, hi, alpha, beta, act, max_iter, ws, iws)
+    code, iters = active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws)
     if code == Code.OPTIMAL.value and _accept(phi, delta, lo, hi, alpha, beta, rows):
         cost, omega, lam = _finish(phi, delta, lambdas)
         return Code.OPTIMAL.value, iters, cost, omega, lam
@@ -664,7 +638,7 @@ def optimize_rows(delta, s, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, w
         phi[i] = feas[i]
     for r in range(n + 1):
         act[r] = 2 if lo[r] == hi[r] else 0
-    code2, iters2 = active_set_newton(phi, delta, lo, hi, alpha, beta, act, max_iter, ws, iws)
+    code2, iters2 = active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws)
     iters += iters2
     if code2 == Code.OPTIMAL.value and _accept(phi, delta, lo, hi, alpha, beta, rows):
         cost, omega, lam = _finish(phi, delta, lambdas)
@@ -730,7 +704,7 @@ def solve_problem(grid, limits, zbar, zbar_deriv, omega_min, omega_max, warm, ma
     code = check_rows(delta, lo, hi, alpha, beta, ws)
     if code != Code.FEASIBLE_VERDICT.value:
         return code, 0, 0.0, 0.0, 0.0
-    return optimize_rows(delta, grid[0], lo, hi, alpha, beta, warm, max_iter, phi, lambdas, ws, iws)
+    return optimize_rows(grid, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, ws, iws)
 
 
 @warmup("dedicated solver")
