@@ -103,7 +103,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _validation as check
-from ..exceptions import PlanError
+from ..exceptions import PlanError, ProblemError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked as integrate
@@ -162,7 +162,10 @@ class Plan:
 
 
 def _time_grid(times: ArrayLike) -> NDArray[np.float64]:
-    t = np.asarray(times, dtype=float).reshape(-1)
+    try:
+        t = check.real_array("times", times).reshape(-1)
+    except ProblemError as exc:
+        raise PlanError(str(exc)) from None
     if t.size == 0:
         raise PlanError("times: need at least one time")
     if not np.all(np.isfinite(t)) or np.any(t < 0.0):
@@ -258,8 +261,7 @@ def plan_trajectory(
     c0 = check.vector3("com", com)
     v0 = check.vector3("comd", comd)
     grid = _time_grid(times)
-    if not (math.isfinite(gravity) and gravity > 0.0):
-        raise PlanError(f"gravity={gravity!r}: must be finite and > 0 [m s^-2]")
+    gravity = check.positive("gravity", gravity, unit="m s^-2")
     cop_i = np.asarray(controls.cop, dtype=float)  # type: ignore[attr-defined]
     frame = np.asarray(controls.frame, dtype=float)  # type: ignore[attr-defined]
     solution: CaptureSolution | None = controls.solution  # type: ignore[attr-defined]
@@ -268,7 +270,8 @@ def plan_trajectory(
     if contact is None:
         contact = controls.contact  # type: ignore[attr-defined]
     if cop_gain is not None:
-        if not (math.isfinite(cop_gain) and cop_gain > 1.0):
+        cop_gain = check.real("cop_gain", cop_gain)
+        if not cop_gain > 1.0:
             raise PlanError(f"cop_gain={cop_gain!r}: must be finite and > 1")
         if contact is None:
             raise PlanError("a 3D plan (cop_gain given) needs the stabilizer's contact")

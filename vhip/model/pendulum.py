@@ -116,7 +116,17 @@ def integrate(
     lam = check.real("lambda_", lambda_, error=StateError, low=0.0, unit="s^-2")
     t = check.real("duration", duration, low=0.0, unit="s")
     g = check.positive("gravity", gravity, unit="m s^-2")
-    return integrate_unchecked(c, v, r, lam, t, g)
+    try:
+        new_com, new_comd = integrate_unchecked(c, v, r, lam, t, g)
+    except OverflowError:
+        new_com = new_comd = np.full(3, np.inf)
+    if not (np.all(np.isfinite(new_com)) and np.all(np.isfinite(new_comd))):
+        raise StateError(
+            "lambda_",
+            lambda_,
+            f"the motion leaves floating-point range over {t:g} s (lambda t^2 = {lam * t * t:.3g})",
+        )
+    return new_com, new_comd
 
 
 @dataclass

@@ -25,12 +25,24 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ..exceptions import PlanError
+from .. import _validation as check
+from ..exceptions import PlanError, ProblemError
 from .boundedness import lambdas_from_phi, stiffness_variation_cost
 from .status import SolutionStatus
 
 if TYPE_CHECKING:
     from .capture_problem import CaptureProblem
+
+
+def _argument(name: str, values: ArrayLike, low: float, high: float) -> NDArray[np.float64]:
+    """Real values in ``[low, high]`` as a float array (any shape), or a PlanError naming the argument."""
+    try:
+        arr = check.real_array(name, values)
+    except ProblemError as exc:
+        raise PlanError(str(exc)) from None
+    if not np.all((arr >= low) & (arr <= high)):
+        raise PlanError(f"{name}: must be within [{low:g}, {high:g}] (no NaN)")
+    return arr
 
 
 class CaptureSolution:
@@ -182,7 +194,7 @@ class CaptureSolution:
     def lambda_from_s(self, s: ArrayLike) -> NDArray[np.float64]:
         r"""Stiffness :math:`\lambda(s)` [s^-2], piecewise constant."""
         _, _, lambdas = self._require()
-        return lambdas[self._segment_of_s(np.asarray(s, dtype=float))]
+        return lambdas[self._segment_of_s(_argument("s", s, 0.0, 1.0))]
 
     def _phi_of_s(self, s_val: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
         s, phi, lambdas = self._require()
@@ -191,7 +203,7 @@ class CaptureSolution:
 
     def omega_from_s(self, s: ArrayLike) -> NDArray[np.float64]:
         r"""Damping :math:`\omega(s) = \sqrt{\varphi(s)} / s` [s^-1] (:math:`\sqrt{\lambda_0}` at 0)."""
-        s_val = np.asarray(s, dtype=float)
+        s_val = _argument("s", s, 0.0, 1.0)
         phi_s, _ = self._phi_of_s(s_val)
         _, _, lambdas = self._require()
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -201,7 +213,7 @@ class CaptureSolution:
     def t_from_s(self, s: ArrayLike) -> NDArray[np.float64]:
         """Time [s] at which the plan reaches ``s`` in (0, 1] (infinite at 0)."""
         s_grid, phi, lambdas = self._require()
-        s_val = np.asarray(s, dtype=float)
+        s_val = _argument("s", s, 0.0, 1.0)
         phi_s, j = self._phi_of_s(s_val)
         n = len(lambdas)
         start = self.switch_times[n - 1 - j]  # time of s_{j+1}
@@ -220,7 +232,7 @@ class CaptureSolution:
     def s_from_t(self, t: ArrayLike) -> NDArray[np.float64]:
         r""":math:`s(t)` for :math:`t \geq 0`: on each segment :math:`\ddot{s} = \lambda_j s`."""
         s_grid, phi, lambdas = self._require()
-        t_val = np.asarray(t, dtype=float)
+        t_val = _argument("t", t, 0.0, math.inf)
         j, tau = self._segment_of_t(t_val)
         root = np.sqrt(lambdas[j])
         s0 = s_grid[j + 1]
@@ -231,7 +243,7 @@ class CaptureSolution:
         decaying = 0.5 * (s0 + v0 / root)
         with np.errstate(over="ignore"):
             s_t = growing * np.exp(np.where(j > 0, root * tau, 0.0)) + decaying * np.exp(-root * tau)
-        return np.maximum(s_t, 0.0)
+        return np.clip(s_t, 0.0, 1.0)
 
     def omega_from_t(self, t: ArrayLike) -> NDArray[np.float64]:
         r"""Damping :math:`\omega(t)` [s^-1], Eq. (54).
@@ -247,5 +259,5 @@ class CaptureSolution:
     def lambda_from_t(self, t: ArrayLike) -> NDArray[np.float64]:
         r"""Stiffness :math:`\lambda(t)` [s^-2], piecewise constant between switch times."""
         _, _, lambdas = self._require()
-        j, _ = self._segment_of_t(np.asarray(t, dtype=float))
+        j, _ = self._segment_of_t(_argument("t", t, 0.0, math.inf))
         return lambdas[j]

@@ -94,6 +94,8 @@ def simulate(
     if rest_speed is None:
         rest_speed = rest_tolerance * math.sqrt(gravity / controller.target_height)
     rest_speed = check.positive("rest_speed", rest_speed, unit="m/s")
+    if isinstance(pushes, (str, bytes)) or not hasattr(pushes, "__iter__"):
+        raise ProblemError("pushes", pushes, "must be a sequence of (time [s], velocity change [m/s]) pushes")
     applied = sorted((as_push(p) for p in pushes), key=lambda p: p.time)
     pending = list(applied)
     contacts: list[Contact] = [controller.contact]

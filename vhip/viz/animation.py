@@ -25,7 +25,7 @@ from .._progress import progress as progress_bar
 from ..exceptions import RenderError
 from ..model.pendulum import integrate_unchecked
 from ..simulation.result import SimulationResult
-from .run_plots import draw_polygon_3d, set_limits_3d
+from .run_plots import check_result, draw_polygon_3d, set_limits_3d
 from .style import COLORS
 from .video import VideoWriter, check_output
 
@@ -42,6 +42,7 @@ def frame_states(
     Returns:
         CoM positions (n x 3), CoPs (n x 3) and stiffnesses (n,).
     """
+    check_result(result)
     if len(result.t) == 0:
         raise RenderError("the run has no control cycle to animate")
     g = result.gravity
@@ -96,8 +97,9 @@ def animate_run(
     Raises:
         RenderError: Bad path or fps, a run with no cycle, or an encoder error.
     """
+    check_result(result)
     text = check_output(path)
-    if not (math.isfinite(fps) and fps > 0):
+    if not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
         raise RenderError(f"fps={fps!r}: must be finite and > 0")
     if len(result.t) == 0:
         raise RenderError("the run has no control cycle to animate")

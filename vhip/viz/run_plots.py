@@ -9,12 +9,20 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .._optional import require
+from ..exceptions import RenderError
 from ..model.contact import Contact
 from ..simulation.result import SimulationResult
 from .style import COLORS, bounds_lines, check_figure_path, figure, new_axes
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
+
+
+def check_result(result: object) -> SimulationResult:
+    """The run to draw, or a RenderError when it is not a :class:`vhip.SimulationResult` with cycles."""
+    if not isinstance(result, SimulationResult):
+        raise RenderError(f"result={result!r:.80}: must be a vhip.SimulationResult (from vhip.simulate)")
+    return result
 
 
 def set_limits_3d(ax: Any, points: NDArray[np.float64], vertical_scale: float | None) -> None:
@@ -67,6 +75,7 @@ def plot_run_3d(
     Returns:
         The axes.
     """
+    check_result(result)
     ax = ax if ax is not None else new_axes("3d")
     com, cop = result.com, result.cop
     draw_polygon_3d(ax, result.contact)
@@ -108,6 +117,7 @@ def plot_run_timeseries(result: SimulationResult, axes: Any = None) -> Any:
     Returns:
         The four axes.
     """
+    check_result(result)
     if axes is None:
         plt = require("matplotlib.pyplot")
         _, axes = plt.subplots(4, 1, figsize=(6.4, 8.0), sharex=True, layout="constrained")
@@ -170,6 +180,7 @@ def save_run_figure(result: SimulationResult, path: str | os.PathLike[str], titl
     Returns:
         The path written.
     """
+    check_result(result)
     path = check_figure_path(path)
     fig = figure((13.0, 8.0))
     grid = fig.add_gridspec(4, 2, width_ratios=(1.15, 1.0))
@@ -198,4 +209,11 @@ def _run_summary(result: SimulationResult) -> str:
     )
 
 
-__all__ = ["draw_polygon_3d", "plot_run_3d", "plot_run_timeseries", "save_run_figure", "set_limits_3d"]
+__all__ = [
+    "check_result",
+    "draw_polygon_3d",
+    "plot_run_3d",
+    "plot_run_timeseries",
+    "save_run_figure",
+    "set_limits_3d",
+]

@@ -108,6 +108,8 @@ class PeerController(Controller):
         return clamp((self.gravity + accel) / height, self.lambda_min, self.lambda_max)
 
     def _controls(self, cop: NDArray, lambda_i: float, omega_i: float, c: NDArray, v: NDArray) -> Controls:
+        if not (np.all(np.isfinite(cop)) and math.isfinite(lambda_i) and math.isfinite(omega_i)):
+            raise StateError("com", c.tolist(), "the controller has no finite output for this state")
         return Controls(
             cop=cop,
             lambda_i=lambda_i,

@@ -13,7 +13,6 @@ from collections.abc import Sequence
 from numpy.typing import ArrayLike
 
 from ... import _validation as check
-from ...exceptions import ProblemError
 from ...model.constants import DEFAULT_GRAVITY
 from ...model.contact import Contact
 from ..controls import Controls
@@ -48,9 +47,7 @@ class CapturePointController(PeerController):
         mass: float | None = None,
     ) -> None:
         super().__init__(contact, target_height, lambda_min, lambda_max, gravity, cop_margin, mass)
-        self.gain = check.real("gain", gain)
-        if not self.gain > 1.0:
-            raise ProblemError("gain", gain, "must be > 1")
+        self.gain = check.real("gain", gain, low=1.0, high=100.0, strict_low=True)
         self.height_gains = tuple(check.array("height_gains", height_gains, (2,)).tolist())
 
     def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:

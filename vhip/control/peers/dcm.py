@@ -14,11 +14,13 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ... import _validation as check
-from ...exceptions import ProblemError
 from ...model.constants import DEFAULT_GRAVITY
 from ...model.contact import Contact
 from ..controls import Controls
 from .base import PeerController, clamp
+
+MAX_GAIN = 1000.0
+"""Largest DCM feedback gain accepted [s^-1] (a time constant of 1 ms)."""
 
 
 class DCMController(PeerController):
@@ -48,9 +50,7 @@ class DCMController(PeerController):
         mass: float | None = None,
     ) -> None:
         super().__init__(contact, target_height, lambda_min, lambda_max, gravity, cop_margin, mass)
-        self.gain = check.real("gain", gain, unit="s^-1")
-        if not self.gain > 0.0:
-            raise ProblemError("gain", gain, "must be > 0 [s^-1]")
+        self.gain = check.real("gain", gain, low=0.0, high=MAX_GAIN, strict_low=True, unit="s^-1")
 
     def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         """CoP [m] and stiffness [s^-2] for the measured CoM position [m] and velocity [m/s]."""
@@ -69,4 +69,4 @@ class DCMController(PeerController):
         return self._controls(cop, lam, w, c, v)
 
 
-__all__ = ["DCMController"]
+__all__ = ["MAX_GAIN", "DCMController"]

@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ... import _validation as check
+from ...exceptions import StateError
 from ...model.constants import DEFAULT_GRAVITY
 from ...model.contact import Contact
 from ...model.frame import to_frame
@@ -68,7 +69,12 @@ class KoolenController(PeerController):
             ]
         )
         rhs = np.array([z0 - zf, slope, g * zf * x0**2 / 2 - 0.5 * xd0**2 * h0**2])
-        return np.linalg.solve(M, rhs)
+        try:
+            return np.linalg.solve(M, rhs)
+        except np.linalg.LinAlgError:
+            raise StateError(
+                "com", [x0, z0], "no cubic path through this state (CoM at the contact point)"
+            ) from None
 
     def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         """CoP [m] (the contact point) and stiffness [s^-2] for the measured CoM state."""
