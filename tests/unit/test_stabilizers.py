@@ -46,7 +46,7 @@ def test_3d_controls_and_cop_on_surface_inside_polygon(tilted, rng):
         assert abs((out.cop - tilted.position) @ tilted.normal) < 1e-12
         assert tilted.margin(out.cop) >= -1e-9
         assert LMIN - 1e-9 <= out.lambda_i <= LMAX + 1e-9
-        k = ctrl.cop_gain
+        k = out.cop_gain  # the gain of this cycle (the default adaptive gain varies)
         # corrected Eq. (48): p = k (cbar + cbar_dot / omega) in the frame of Fig. 1
         ex, ey = out.frame[0], out.frame[1]
         rel = np.array([0.0, 0.0, 0.8]) - tilted.position
@@ -189,8 +189,9 @@ def test_fast_path_matches_reference_implementation(tilted, rng):
 
 def test_adaptive_cop_gain_recovers_more_and_matches_reference():
     foot = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
-    paper = Stabilizer3D(foot, 0.8, LMIN, LMAX)
-    adaptive = Stabilizer3D(foot, 0.8, LMIN, LMAX, cop_gain="adaptive")
+    paper = Stabilizer3D(foot, 0.8, LMIN, LMAX, cop_gain=2.0)
+    adaptive = Stabilizer3D(foot, 0.8, LMIN, LMAX)  # the default
+    assert adaptive.adaptive
     com = np.array([0.0, 0.0, 0.8])
     push = np.array([0.35, 0.0, 0.0])  # too strong for k = 2 from rest on a flat foot
     with pytest.raises(vhip.NoSolutionFound):

@@ -47,7 +47,7 @@ METHODS: dict[str, Callable[[Contact], Controller]] = {
     "vhip 3D, adaptive k": lambda c: Stabilizer3D(
         c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G, cop_gain="adaptive"
     ),
-    "vhip 3D, k = 2 (paper)": lambda c: Stabilizer3D(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),
+    "vhip 3D, k = 2 (paper)": lambda c: Stabilizer3D(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G, cop_gain=2.0),
     "vhip 2D, Problem 1 (paper)": lambda c: Stabilizer2D(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),
     "LIPM capture point, k = 2": lambda c: CapturePointController(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),
     "DCM / VRP (Englsberger 2015)": lambda c: DCMController(c, Z_F, LAMBDA_MIN, LAMBDA_MAX, gravity=G),

@@ -19,7 +19,7 @@ def make_stabilizer(
     target_height: float | Sequence[float],
     lambda_min: float,
     lambda_max: float,
-    cop_gain: float | str = 2.0,
+    cop_gain: float | str = "adaptive",
     **kwargs: Any,
 ) -> Stabilizer2D | Stabilizer3D:
     """``Stabilizer3D`` (``kind="3d"``, with ``cop_gain``) or ``Stabilizer2D`` (``"2d"``, no CoP gain)."""

@@ -23,6 +23,7 @@ from ..exceptions import NoSolutionFound, StateError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.frame import height_above_surface, horizontal_axis, to_frame
+from ..problem.diagnosis import Context, diagnose
 from .controls import Controls
 from .stabilizer import DEFAULT_REST_TOLERANCE, StabilizerBase
 
@@ -128,7 +129,8 @@ class Stabilizer2D(StabilizerBase):
         problem = self.problem_limits.problem(rz, vz, omega_i, omega_i)
         solution = self.backend.solve(problem)
         if not solution.found:
-            raise NoSolutionFound(problem, solution)
+            z_lo, z_hi = self.target_height_range
+            raise NoSolutionFound(problem, solution, diagnose(problem, Context(height_range=z_lo < z_hi)))
         return Controls(
             cop=o,
             lambda_i=solution.lambda_i,

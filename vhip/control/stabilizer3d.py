@@ -41,6 +41,7 @@ from ..model.frame import (
     to_frame,
 )
 from ..problem.capture_problem import CaptureProblem
+from ..problem.diagnosis import Context, Diagnosis, diagnose
 from ..problem.solution import CaptureSolution
 from ..problem.status import FOUND_CODES, STATUS_OF_CODE, Code
 from ..solvers.dedicated.cycle3d import CycleResult, cycle_spec
@@ -75,13 +76,14 @@ class Stabilizer3D(StabilizerBase):
         nb_steps: Grid size N (2 to 1000).
         gravity: Gravity [m s^-2].
         solver: Capture-problem backend (default ``"dedicated"``).
-        cop_gain: Power-law CoP gain :math:`k > 1` of Eq. (42), or
-            ``"adaptive"``: per cycle, the largest k of the geometric grid
-            :math:`1 + (k_{\max} - 1)\, 0.7^i` (i = 0..23) whose problem is
-            feasible. It is the paper's :math:`k_{\max}` where that works, and
-            a smaller k otherwise: the initial CoP :math:`k \boldsymbol{\xi}`
-            then reaches further, up to the capture point itself as k -> 1, so
-            that the whole foot is used.
+        cop_gain: ``"adaptive"`` (default): per cycle, the largest k of the
+            geometric grid :math:`1 + (k_{\max} - 1)\, 0.7^i` (i = 0..23) whose
+            problem is feasible. It is the paper's :math:`k_{\max} = 2` wherever
+            that works, and a smaller k otherwise: the initial CoP :math:`k
+            \boldsymbol{\xi}` then reaches further, up to the capture point
+            itself as k -> 1, so that the whole foot is used. Or a fixed
+            power-law gain :math:`k > 1` of Eq. (42): ``cop_gain=2.0`` is the
+            paper's controller exactly.
         rest_tolerance: Distance [m] and speed [m/s] below which the CoM is
             at rest at its target.
         warm_start: Start each solve from the previous cycle's solution (per
@@ -105,7 +107,7 @@ class Stabilizer3D(StabilizerBase):
         nb_steps: int = 10,
         gravity: float = DEFAULT_GRAVITY,
         solver: str | None = None,
-        cop_gain: float | str = 2.0,
+        cop_gain: float | str = "adaptive",
         rest_tolerance: float = DEFAULT_REST_TOLERANCE,
         warm_start: bool = False,
         max_cop_gain: float = 2.0,
@@ -209,7 +211,11 @@ class Stabilizer3D(StabilizerBase):
                 "com", c.tolist(), f"CoM must be above the contact surface (z_bar = {cycle.init_zbar:.4g} m)"
             )
         problem = self._cycle_problem(cycle)
-        raise NoSolutionFound(problem, self._cycle_solution(problem, cycle, None, elapsed))
+        raise NoSolutionFound(
+            problem,
+            self._cycle_solution(problem, cycle, None, elapsed),
+            self._diagnose(problem, cycle.cop_gain),
+        )
 
     def _warm(self) -> NDArray[np.float64]:
         if self.warm_start:
@@ -225,6 +231,10 @@ class Stabilizer3D(StabilizerBase):
     def reset(self) -> None:
         """Forget the warm start of the previous cycle (this thread's)."""
         self._forget()
+
+    def _diagnose(self, problem: CaptureProblem, gain: float) -> Diagnosis:
+        z_lo, z_hi = self.target_height_range
+        return diagnose(problem, Context(cop_gain=gain, adaptive=self.adaptive, height_range=z_lo < z_hi))
 
     def _cycle_problem(self, cycle: CycleResult) -> CaptureProblem:
         """The capture problem a compiled cycle solved (built on demand)."""
@@ -336,7 +346,7 @@ class Stabilizer3D(StabilizerBase):
                 break
         if not solution.found:
             self._forget()
-            raise NoSolutionFound(problem, solution)
+            raise NoSolutionFound(problem, solution, self._diagnose(problem, gain))
         if self.warm_start:
             self._local.previous = solution.phi
         omega = solution.omega_i

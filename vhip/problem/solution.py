@@ -20,7 +20,7 @@ e^{-\sqrt{\lambda_0} (t - t_1)}` forever.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -151,6 +151,13 @@ class CaptureSolution:
             self.found = False
             self.phi = self.lambdas = self.omega_i = self.lambda_i = self.cost = None
         return self
+
+    @property
+    def diagnosis(self) -> Any:
+        """Why the problem has no solution: numbers and hints (:func:`vhip.problem.diagnosis.diagnose`)."""
+        from .diagnosis import diagnose
+
+        return diagnose(self.problem)
 
     def __repr__(self) -> str:
         return (
