@@ -5,7 +5,7 @@ offscreen (``MUJOCO_GL=egl``), no display needed::
 
     python examples/humanoid_push.py --video humanoid_push.mp4 --html humanoid_push.html
 
-Options are those of :func:`vhip.humanoid.add_arguments` (``--duration``,
+Options are those of :func:`vhip.humanoid.command.add_arguments` (``--duration``,
 ``--fps``, ``--width``, ``--height``, ``--json``, ``--frame-png``,
 ``--no-progress``...).
 """
@@ -17,7 +17,7 @@ import sys
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported
 
-from vhip.humanoid import main
+from vhip.humanoid.command import main
 
 if __name__ == "__main__":
     sys.exit(main(sys.argv[1:]))
