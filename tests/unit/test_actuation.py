@@ -79,7 +79,7 @@ def test_support_region_two_feet():
     left = Contact([0.0, 0.1, 0.0], half_sizes=(0.11, 0.045))
     hull = act.support_region([right, left])
     assert len(hull.vertices) == 4
-    assert hull.margin(hull.position) == pytest.approx(0.11, abs=1e-9) == hull.inradius
+    assert np.allclose(hull.position, 0.0, atol=1e-12) and hull.inradius == pytest.approx(0.11)
     middle = act.support_region([right, left], position=[0.0, 0.0, 0.0])
     assert np.allclose(middle.position, 0.0) and np.allclose(middle.world_vertices, hull.world_vertices)
     with pytest.raises(ProblemError, match="plane"):

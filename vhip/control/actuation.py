@@ -212,22 +212,13 @@ def _polygon(vertices: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.array(keep).reshape(-1, 2)
 
 
-def chebyshev_centre(vertices: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Point of a convex polygon (k x 2, counter-clockwise) farthest from its edges (a linear program)."""
-    from scipy.optimize import linprog
-
-    k = len(vertices)
-    A = np.zeros((k, 3))
-    b = np.zeros(k)
-    for i in range(k):
-        p, q = vertices[i], vertices[(i + 1) % k]
-        edge = q - p
-        outward = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
-        A[i] = [outward[0], outward[1], 1.0]
-        b[i] = outward @ p
-    res = linprog([0.0, 0.0, -1.0], A_ub=A, b_ub=b, bounds=[(None, None), (None, None), (0.0, None)],
-                  method="highs")
-    return np.asarray(res.x[:2]) if res.success else vertices.mean(axis=0)
+def centroid(vertices: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Area centroid of a convex polygon (k x 2, in order): inside it, away from its edges."""
+    x, y = vertices[:, 0], vertices[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    area = 0.5 * float(cross.sum())
+    return np.array([float(((x + xn) * cross).sum()), float(((y + yn) * cross).sum())]) / (6.0 * area)
 
 
 def cop_region(
@@ -278,7 +269,7 @@ def _region_contact(sole: Contact, region: NDArray[np.float64], position: str | 
     axes = sole.rotation[:, :2]
     if isinstance(position, str):
         choice = check.choice("position", position, ("keep", "centre"))
-        origin = np.zeros(2) if choice == "keep" else chebyshev_centre(region)
+        origin = np.zeros(2) if choice == "keep" else centroid(region)
     else:
         origin = axes.T @ (check.vector("position", position, 3, error=ProblemError) - sole.position)
     world = sole.position + axes @ origin
@@ -293,7 +284,7 @@ def support_region(regions: Sequence[Contact], position: str | ArrayLike = "cent
 
     Args:
         regions: Contacts on one plane (their frames' normals must agree).
-        position: ``"centre"`` (Chebyshev centre of the hull) or a point [m], world frame.
+        position: ``"centre"`` (centroid of the hull) or a point [m], world frame.
 
     Raises:
         ProblemError: Regions on different planes.
@@ -466,7 +457,7 @@ __all__ = [
     "ankle_halfplanes",
     "ankle_in_sole",
     "braking_fallback",
-    "chebyshev_centre",
+    "centroid",
     "clip_polygon",
     "cop_region",
     "lever_arm",

@@ -1,0 +1,315 @@
+r"""One physics run of JVRC-1: stand, settle, get pushed, recover (or fall), with its metrics.
+
+Rates: physics :data:`~vhip.humanoid.physics.model.TIMESTEP` (1 kHz), the
+whole-body QP every :data:`QP_PERIOD` (500 Hz, torques held in between), the
+balance controller every :data:`CONTROL_PERIOD` (100 Hz) on the CoM measured
+from the simulator's state. Between balance cycles the QP's CoM task applies
+the pendulum's law :math:`\ddot{\mathbf{c}} = \lambda (\mathbf{c} - \mathbf{r})
++ \mathbf{g}` at the measured CoM.
+
+A push is an external force pulse on the pelvis of :data:`PUSH_DURATION`
+whose impulse changes the robot's CoM velocity by the given (VX, VY) [m/s]
+(impulse = mass x velocity change). The point-mass plan it is compared with
+starts from the CoM state measured when the pulse ends and runs the same
+controller on the exact pendulum (:func:`vhip.model.integrate`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..._optional import require
+from ..._progress import progress as progress_bar
+from ...model import DEFAULT_GRAVITY, integrate
+from .balance import BalanceController, planning_limits
+from .model import JOINT_DAMPING, TIMESTEP, PhysicsModel, build_model
+from .stance import Support, make_support, standing_pose
+from .wbc import Targets, WholeBodyQP
+
+QP_PERIOD = 0.002
+CONTROL_PERIOD = 0.01
+PUSH_DURATION = 0.01
+PUSH_TIME = 1.0
+DURATION = 4.0
+#: Rest CoM height above the floor [m] (knees bent 0.85 rad: higher, less knee torque, less room to rise).
+TARGET_HEIGHT = 0.85
+#: Pelvis and chest roll of the one-foot pose [rad]: leaning over the stance leg unloads its hip roll.
+ONE_FOOT_ROLLS = (0.1, 0.3)
+#: Rest: CoM within this distance [m] of the rest point, and speed below REST_SPEED [m/s].
+REST_DISTANCE = 0.01
+REST_SPEED = 0.02
+#: Fell: CoM below FALL_HEIGHT [m], or pelvis or stance sole tilted beyond FALL_TILT [rad].
+FALL_HEIGHT = 0.5
+FALL_TILT = 0.5
+#: Frames recorded per second for the video and the HTML player.
+RECORD_FPS = 50.0
+
+
+@dataclass
+class RunOptions:
+    """Options of one physics run.
+
+    Attributes:
+        support: ``"one"`` (right foot, left lifted) or ``"two"``.
+        push: CoM velocity change of the push (VX, VY) [m/s], world frame; None: no push.
+        push_time: Time of the push [s].
+        torque_limit: Joint torque limit [N m] (None: the URDF's 100 N m).
+        controller: ``"vhip"`` or ``"dcm"``.
+        duration: Simulated time [s].
+        target_height: Rest CoM height [m].
+        record: Keep frames for a video or an HTML player.
+        cop_margin: CoP margin to the sole edges [m].
+    """
+
+    support: str = "one"
+    push: tuple[float, float] | None = None
+    push_time: float = PUSH_TIME
+    torque_limit: float | None = None
+    controller: str = "vhip"
+    duration: float = DURATION
+    target_height: float = TARGET_HEIGHT
+    record: bool = False
+    cop_margin: float | None = None
+
+
+class Frame(NamedTuple):
+    """A recorded frame: time [s], MuJoCo qpos, CoM [m], reference CoM [m], CoP [m]."""
+
+    t: float
+    qpos: NDArray[np.float64]
+    com: NDArray[np.float64]
+    com_ref: NDArray[np.float64]
+    cop: NDArray[np.float64]
+
+
+@dataclass
+class RunResult:
+    """Metrics (JSON-ready) and recorded frames of a run."""
+
+    metrics: dict[str, Any]
+    frames: list[Frame] = field(default_factory=list)
+    polygon: NDArray[np.float64] | None = None
+    physics: PhysicsModel | None = None
+
+
+@dataclass
+class Setup:
+    """Everything a run needs, built once (the study reuses it across pushes)."""
+
+    physics: PhysicsModel
+    support: Support
+    q0: NDArray[np.float64]
+    limits: Any
+    options: RunOptions
+    gravity: float = DEFAULT_GRAVITY
+
+
+def setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
+    """Model, support, standing pose and planning limits of a run."""
+    if physics is None:
+        physics = build_model(options.torque_limit)
+    robot = physics.robot
+    support = make_support(options.support)
+    feet = np.mean([support.poses[s][0] for s in support.stance], axis=0)
+    com_guess = feet + np.array([0.0, 0.0, options.target_height])
+    rolls = ONE_FOOT_ROLLS if options.support == "one" else (0.0, 0.0)
+    q = standing_pose(robot, support, com_guess, pelvis_roll=rolls[0], torso_roll=rolls[1])
+    kwargs = {} if options.cop_margin is None else {"cop_margin": options.cop_margin}
+    rest_cop = feet if options.support == "two" else None
+    first = planning_limits(robot, q, support.stance, physics.torque_limits, options.target_height,
+                            DEFAULT_GRAVITY, rest_cop, **kwargs)
+    rest = first.limits.cop_region.position
+    q = standing_pose(robot, support, rest + np.array([0.0, 0.0, options.target_height]), pelvis_roll=rolls[0],
+                      torso_roll=rolls[1])
+    limits = planning_limits(robot, q, support.stance, physics.torque_limits, options.target_height,
+                             DEFAULT_GRAVITY, rest, **kwargs)
+    return Setup(physics, support, q, limits, options)
+
+
+def tilt(R: NDArray[np.float64]) -> float:
+    """Angle [rad] between a frame's z-axis and the vertical."""
+    return math.acos(max(-1.0, min(1.0, float(R[2, 2]))))
+
+
+def point_mass_plan(
+    controller: BalanceController, com: NDArray, comd: NDArray, steps: int, gravity: float
+) -> NDArray[np.float64]:
+    """CoM of the point mass under the same controller, one row per control period from (com, comd)."""
+    out = np.zeros((steps + 1, 3))
+    c, v = com.copy(), comd.copy()
+    out[0] = c
+    for k in range(steps):
+        controls = controller.compute(c, v)
+        c, v = integrate(c, v, controls.cop, controls.lambda_i, CONTROL_PERIOD, gravity)
+        out[k + 1] = c
+    return out
+
+
+def run(options: RunOptions, progress: bool | None = None, prepared: Setup | None = None) -> RunResult:
+    """Simulate one run (module docstring); a fall ends the run early and is a result, not an error."""
+    mujoco = require("mujoco")
+    ready = prepared if prepared is not None else setup(options)
+    physics, support, q0 = ready.physics, ready.support, ready.q0
+    robot, m = physics.robot, physics.model
+    g = ready.gravity
+    d = mujoco.MjData(m)
+    physics.state.to_mujoco(q0, np.zeros(robot.model.nv), d.qpos, d.qvel)
+    mujoco.mj_forward(m, d)
+    balance = BalanceController(options.controller, ready.limits.limits, options.target_height, g, robot.mass)
+    planner = BalanceController(options.controller, ready.limits.limits, options.target_height, g, robot.mass)
+    qp = WholeBodyQP(robot, physics.torque_limits, JOINT_DAMPING, (0.11, 0.045))
+    pelvis = m.body("PELVIS_S").id
+    sole_ids = {name: m.geom(name).id for name in ("r_sole", "l_sole")}
+    swing = {name: support.poses[name] for name in support.swing}
+    orientations = {name: robot.frame_pose(q0, name)[1] for name in ("PELVIS_S", "WAIST_R_S")}
+    steps = int(round(options.duration / TIMESTEP))
+    qp_every = int(round(QP_PERIOD / TIMESTEP))
+    control_every = int(round(CONTROL_PERIOD / TIMESTEP))
+    record_every = max(1, int(round(1.0 / (RECORD_FPS * TIMESTEP))))
+    push_start = int(round(options.push_time / TIMESTEP)) if options.push else -1
+    push_steps = int(round(PUSH_DURATION / TIMESTEP))
+    push_force = np.zeros(3)
+    if options.push:
+        push_force[:2] = robot.mass * np.asarray(options.push, dtype=float) / PUSH_DURATION
+    initial_soles = {}
+    controls = None
+    tau = np.zeros(robot.model.nv - 6)
+    rec = _Recorder(steps)
+    frames: list[Frame] = []
+    plan: NDArray | None = None
+    plan_start = 0
+    fell_at: float | None = None
+    wall = time.perf_counter()
+    for k in progress_bar(range(steps), total=steps, desc="physics", enabled=progress):
+        t = k * TIMESTEP
+        if k % qp_every == 0:
+            q, v = physics.state.to_pinocchio(d.qpos, d.qvel)
+            state = qp.update(q, v)
+            if k % control_every == 0:
+                start = time.perf_counter()
+                controls = balance.compute(state.com, state.com_velocity, t)
+                rec.stabilizer_times.append(time.perf_counter() - start)
+            com_acc = controls.lambda_i * (state.com - controls.cop)
+            com_acc[2] -= g
+            result = qp.solve(Targets(com_acc, support.stance, swing, orientations, q0))
+            rec.qp_times.append(result.solve_time)
+            rec.qp_failures += not result.solved
+            tau = result.tau
+            physics.state.controls(tau, d.ctrl)
+        if plan is None and (push_start < 0 and k == 0 or push_start >= 0 and k == push_start + push_steps):
+            plan_start = k
+            plan = point_mass_plan(planner, state.com, state.com_velocity, (steps - k) // control_every + 1, g)
+        d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0
+        if k == 0:
+            initial_soles = {name: d.geom_xpos[i].copy() for name, i in sole_ids.items()}
+        if k % control_every == 0 and plan is not None:
+            rec.deviation = max(rec.deviation, float(np.linalg.norm(state.com - plan[(k - plan_start)
+                                                                                    // control_every])))
+        rec.step(d, m, physics, support, sole_ids, initial_soles, pelvis)
+        if k % record_every == 0 and options.record:
+            ref = plan[min(len(plan) - 1, (k - plan_start) // control_every)] if plan is not None else state.com
+            frames.append(Frame(t, d.qpos.copy(), state.com.copy(), ref.copy(), np.array(controls.cop)))
+        if k % control_every == 0:
+            rec.rest(t, state.com, state.com_velocity, balance.rest_point(), k >= push_start + push_steps)
+            if state.com[2] < FALL_HEIGHT or rec.pelvis_tilt > FALL_TILT or rec.sole_tilt > FALL_TILT:
+                fell_at = t
+                break
+        mujoco.mj_step(m, d)
+    elapsed = time.perf_counter() - wall
+    simulated = (k + 1) * TIMESTEP
+    metrics = rec.metrics(options, physics, balance, fell_at, simulated, elapsed, ready)
+    polygon = ready.limits.point_mass_region.world_vertices
+    return RunResult(metrics, frames, polygon, physics)
+
+
+class _Recorder:
+    """Running maxima and timings of a run."""
+
+    def __init__(self, steps: int) -> None:
+        self.qp_times: list[float] = []
+        self.stabilizer_times: list[float] = []
+        self.qp_failures = 0
+        self.deviation = 0.0
+        self.torque_ratio = 0.0
+        self.slip = 0.0
+        self.sole_tilt = 0.0
+        self.sole_tilt_max = 0.0
+        self.pelvis_tilt = 0.0
+        self.self_collision = False
+        self.collision_pairs: set[tuple[str, str]] = set()
+        self.rest_since: float | None = None
+
+    def step(self, d: Any, m: Any, physics: PhysicsModel, support: Support, sole_ids: dict, initial: dict,
+             pelvis: int) -> None:
+        limits = physics.torque_limits
+        force = d.actuator_force[physics.state.actuator]
+        self.torque_ratio = max(self.torque_ratio, float(np.max(np.abs(force) / limits)))
+        self.sole_tilt = 0.0
+        for name in support.stance:
+            i = sole_ids[name]
+            self.slip = max(self.slip, float(np.linalg.norm((d.geom_xpos[i] - initial[name])[:2])))
+            self.sole_tilt = max(self.sole_tilt, tilt(d.geom_xmat[i].reshape(3, 3)))
+        self.sole_tilt_max = max(self.sole_tilt_max, self.sole_tilt)
+        self.pelvis_tilt = tilt(d.xmat[pelvis].reshape(3, 3))
+        for c in d.contact[: d.ncon]:
+            b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
+            if b1 and b2:  # two robot bodies: a self-collision
+                self.self_collision = True
+                self.collision_pairs.add(tuple(sorted((m.body(b1).name, m.body(b2).name))))
+
+    def rest(self, t: float, com: NDArray, comd: NDArray, rest_point: NDArray, after_push: bool) -> None:
+        at_rest = np.linalg.norm(com - rest_point) <= REST_DISTANCE and np.linalg.norm(comd) <= REST_SPEED
+        if not (at_rest and after_push):
+            self.rest_since = None
+        elif self.rest_since is None:
+            self.rest_since = t
+
+    def metrics(self, options: RunOptions, physics: PhysicsModel, balance: BalanceController,
+                fell_at: float | None, simulated: float, elapsed: float, ready: Setup) -> dict[str, Any]:
+        qp = np.array(self.qp_times)
+        stab = np.array(self.stabilizer_times)
+        fell = fell_at is not None
+        limits = ready.limits.limits
+        return {
+            "support": options.support,
+            "controller": options.controller,
+            "push": list(options.push) if options.push else None,
+            "push_time": options.push_time if options.push else None,
+            "torque_limit": float(physics.torque_limits.max()),
+            "duration": simulated,
+            "fell": fell,
+            "fall_time": fell_at,
+            "came_to_rest": (not fell) and self.rest_since is not None,
+            "time_to_rest": None if fell or self.rest_since is None else
+            (self.rest_since - (options.push_time if options.push else 0.0)),
+            "com_deviation_max": self.deviation,
+            "peak_torque_ratio": self.torque_ratio,
+            "sole_slip_max": self.slip,
+            "sole_tilt_max": self.sole_tilt_max,
+            "real_time_factor": simulated / elapsed,
+            "self_collision": self.self_collision,
+            "self_collision_pairs": sorted(["/".join(p) for p in self.collision_pairs]),
+            "fallback_cycles": len(balance.fallbacks),
+            "fallback_first_time": balance.fallbacks[0].time if balance.fallbacks else None,
+            "qp_failures": self.qp_failures,
+            "stabilizer_solve_time_mean": float(stab.mean()) if stab.size else None,
+            "stabilizer_solve_time_max": float(stab.max()) if stab.size else None,
+            "qp_solve_time_mean": float(qp.mean()) if qp.size else None,
+            "qp_solve_time_max": float(qp.max()) if qp.size else None,
+            "lambda_bounds": [limits.lambda_min, limits.lambda_max],
+            "normal_force_max": limits.normal_force_max,
+            "cop_region": limits.cop_region.world_vertices.round(5).tolist(),
+            "rest_cop": limits.cop_region.position.round(5).tolist(),
+            "target_height": options.target_height,
+            "mass": physics.robot.mass,
+        }
+
+
+__all__ = ["CONTROL_PERIOD", "DURATION", "PUSH_DURATION", "PUSH_TIME", "QP_PERIOD", "TARGET_HEIGHT", "Frame",
+           "RunOptions", "RunResult", "Setup", "point_mass_plan", "run", "setup", "tilt"]

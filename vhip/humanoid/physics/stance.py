@@ -1,0 +1,120 @@
+"""Supports and the initial standing pose: which soles are on the floor, where, and the CoM above the rest CoP.
+
+* ``one``: the right sole on the floor, the left one lifted :data:`LIFT_HEIGHT`
+  under the left hip;
+* ``two``: both soles on the floor, :data:`FEET_SEPARATION` apart.
+
+:func:`standing_pose` solves the initial configuration by IK (pink): stance
+soles flat on the floor, CoM right above the rest CoP at the target height,
+pelvis and chest upright.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ..._optional import require
+from ..errors import IKError
+from ..robot import Robot
+
+SUPPORTS = ("one", "two")
+#: Lateral distance between the sole centres [m] (two feet; and the lifted foot's target).
+FEET_SEPARATION = 0.19
+#: Height of the lifted sole above the floor [m].
+LIFT_HEIGHT = 0.05
+
+
+class Support(NamedTuple):
+    """Stance and swing soles and their target poses.
+
+    Attributes:
+        name: ``"one"`` or ``"two"``.
+        stance: Stance sole frames.
+        swing: Lifted sole frames.
+        poses: Sole frame -> (position [m], rotation), the stance ones on the floor.
+    """
+
+    name: str
+    stance: tuple[str, ...]
+    swing: tuple[str, ...]
+    poses: dict[str, tuple[NDArray[np.float64], NDArray[np.float64]]]
+
+
+def make_support(name: str) -> Support:
+    """The soles' poses of a support (``"one"``: right foot, left lifted; ``"two"``: both feet)."""
+    half = 0.5 * FEET_SEPARATION
+    right = (np.array([0.0, -half, 0.0]), np.eye(3))
+    left = (np.array([0.0, half, LIFT_HEIGHT if name == "one" else 0.0]), np.eye(3))
+    poses = {"r_sole": right, "l_sole": left}
+    if name == "one":
+        return Support(name, ("r_sole",), ("l_sole",), poses)
+    return Support(name, ("r_sole", "l_sole"), (), poses)
+
+
+def roll(angle: float) -> NDArray[np.float64]:
+    """Rotation about the x-axis by ``angle`` [rad]."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def standing_pose(
+    robot: Robot,
+    support: Support,
+    com_target: NDArray[np.float64],
+    tolerance: float = 1e-7,
+    iterations: int = 300,
+    pelvis_roll: float = 0.0,
+    torso_roll: float = 0.0,
+) -> NDArray[np.float64]:
+    """Configuration with the soles at their poses and the CoM at ``com_target`` [m] (pink IK).
+
+    ``pelvis_roll`` and ``torso_roll`` [rad] lean the pelvis and the chest
+    (positive: towards the left); on one foot, leaning the body over the
+    stance leg unloads its hip-roll joint.
+
+    Raises:
+        IKError: The pose was not reached within ``tolerance`` [m].
+    """
+    pin = require("pinocchio")
+    pink = require("pink")
+    from ..ik import posture_costs, qp_solver
+    from ..scenario import seed_configuration
+
+    q = seed_configuration(robot, com_target, 0.0)
+    configuration = pink.Configuration(robot.model, robot.data, q)
+    com = pink.tasks.ComTask(cost=100.0)
+    com.set_target(np.asarray(com_target, dtype=float))
+    tasks = [com]
+    for frame, (p, R) in support.poses.items():
+        task = pink.FrameTask(frame, position_cost=100.0, orientation_cost=100.0)
+        task.set_target(pin.SE3(R, p))
+        tasks.append(task)
+    for frame, angle in (("PELVIS_S", pelvis_roll), ("WAIST_R_S", torso_roll)):
+        task = pink.FrameTask(frame, position_cost=0.0, orientation_cost=[10.0, 10.0, 1.0])
+        task.set_target(pin.SE3(roll(angle), np.zeros(3)))
+        tasks.append(task)
+    posture = pink.PostureTask(cost=1.0)
+    posture.cost = 1e-2 * posture_costs(robot.model)
+    posture.set_target(q)
+    tasks.append(posture)
+    limits = [require("pink.limits").ConfigurationLimit(robot.model, config_limit_gain=0.5)]
+    solver = qp_solver()
+    error = np.inf
+    for _ in range(iterations):
+        v = pink.solve_ik(configuration, tasks, 0.1, solver=solver, damping=1e-8, limits=limits)
+        configuration.integrate_inplace(v, 0.1)
+        q = configuration.q
+        error = float(np.linalg.norm(robot.com(q) - com_target))
+        for frame, (p, _R) in support.poses.items():
+            error = max(error, float(np.linalg.norm(robot.frame_pose(q, frame)[0] - p)))
+        if error < tolerance:
+            break
+    if error > 1e-5:
+        raise IKError(f"standing pose not reached (error {error:.2e} m): target height too high?")
+    return np.array(q)
+
+
+__all__ = ["FEET_SEPARATION", "LIFT_HEIGHT", "SUPPORTS", "Support", "make_support", "standing_pose"]
