@@ -42,8 +42,10 @@ def test_structure(physics):
     m = physics.model
     assert (m.nq, m.nv, m.nu, m.neq) == (39, 38, 32, 0)  # free base, fingers welded, no mimic equality
     assert sum(m.body_mass) == pytest.approx(physics.robot.mass, abs=1e-10)
-    colliding = [m.geom(i).name for i in range(m.ngeom) if m.geom_contype[i] or m.geom_conaffinity[i]]
-    assert sorted(colliding) == ["floor", "l_sole", "r_sole"]
+    floor_bits = [m.geom(i).name for i in range(m.ngeom) if m.geom_contype[i] & 1 or m.geom_conaffinity[i] & 1]
+    assert sorted(floor_bits) == ["floor", "l_sole", "r_sole"]  # the only contact with the ground
+    capsules = [m.geom(i).name for i in range(m.ngeom) if m.geom_contype[i] & ~1]
+    assert len(capsules) == 5  # thighs, shanks, torso: leg-to-leg and leg-to-torso collisions
     assert np.all(physics.torque_limits == 100.0)  # the URDF's effort limits
     for i in range(m.nu):  # the joint's actuator-force clamp is the motor's range, not a silent clip
         joint = m.actuator_trnid[i, 0]

@@ -206,10 +206,20 @@ def shrink(vertices: NDArray[np.float64], margin: float) -> NDArray[np.float64]:
     return out
 
 
-def _polygon(vertices: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Drop repeated vertices (within 1e-9 m) of a polygon in order."""
-    keep = [v for i, v in enumerate(vertices) if np.linalg.norm(v - vertices[i - 1]) > 1e-9]
-    return np.array(keep).reshape(-1, 2)
+def _polygon(vertices: NDArray[np.float64], tolerance: float = 1e-9) -> NDArray[np.float64]:
+    """Drop repeated and collinear vertices (within ``tolerance`` [m]) of a convex polygon in order."""
+    out = [v for i, v in enumerate(vertices) if np.linalg.norm(v - vertices[i - 1]) > tolerance]
+    changed = True
+    while changed and len(out) >= 3:
+        changed = False
+        for i in range(len(out)):
+            a, b, c = out[i - 1], out[i], out[(i + 1) % len(out)]
+            ab, ac = b - a, c - a
+            if abs(ab[0] * ac[1] - ab[1] * ac[0]) <= tolerance * max(np.linalg.norm(ac), tolerance):
+                del out[i]
+                changed = True
+                break
+    return np.array(out).reshape(-1, 2)
 
 
 def centroid(vertices: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -298,7 +308,7 @@ def support_region(regions: Sequence[Contact], position: str | ArrayLike = "cent
         if abs(float(other.normal @ base.normal) - 1.0) > 1e-6 or abs(base.height_above(other.position)) > 1e-6:
             raise ProblemError("regions", [r.position.tolist() for r in regions], "must lie on one plane")
     points = np.vstack([(base.rotation[:, :2].T @ (r.world_vertices - base.position).T).T for r in regions])
-    hull = points[ConvexHull(points).vertices]
+    hull = _polygon(points[ConvexHull(points).vertices])
     return _region_contact(base, hull, position)
 
 

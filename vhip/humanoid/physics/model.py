@@ -152,6 +152,42 @@ def _add_actuators(spec: Any, limits: dict[str, float]) -> None:
         motor.ctrlrange = [-limit, limit]
 
 
+#: Leg capsules: body -> (child body whose origin ends the capsule, radius [m]).
+LEG_CAPSULES = {"HIP_Y_S": ("KNEE_S", 0.055), "KNEE_S": ("ANKLE_R_S", 0.05)}
+#: Collision bits: right leg, left leg, torso (each leg collides with the other leg and the torso only).
+RIGHT_LEG_BITS, LEFT_LEG_BITS, TORSO_BITS = (2, 4), (4, 2), (8, 6)
+#: Torso capsule in the chest body frame: from, to [m], radius [m].
+TORSO_CAPSULE = ((0.0, 0.0, 0.12), (0.0, 0.0, 0.35), 0.11)
+
+
+def _capsule(body: Any, start: Any, end: Any, radius: float, bits: tuple[int, int], name: str) -> None:
+    mujoco = require("mujoco")
+    geom = body.add_geom()
+    geom.name = name
+    geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+    geom.fromto = [*start, *end]
+    geom.size = [radius, 0.0, 0.0]
+    geom.contype, geom.conaffinity = bits
+    geom.rgba = [0.8, 0.3, 0.3, 0.0]
+    geom.group = 3
+    geom.mass = 0.0
+    geom.density = 0.0
+
+
+def _add_self_collision(spec: Any) -> None:
+    """Capsules on the thighs and shanks, and one on the chest, that only collide leg-to-leg and leg-to-torso.
+
+    The soles alone would let the legs pass through each other unnoticed.
+    """
+    for side, bits in (("R_", RIGHT_LEG_BITS), ("L_", LEFT_LEG_BITS)):
+        for body_name, (child, radius) in LEG_CAPSULES.items():
+            end = np.asarray(spec.body(side + child).pos, dtype=float)
+            _capsule(spec.body(side + body_name), (0.0, 0.0, 0.0), end.tolist(), radius, bits,
+                     f"{side}{body_name}_capsule")
+    start, end, radius = TORSO_CAPSULE
+    _capsule(spec.body("WAIST_R_S"), start, end, radius, TORSO_BITS, "torso_capsule")
+
+
 def _add_world(spec: Any) -> None:
     """Floor plane (friction :data:`FRICTION`), lights and the floor material."""
     mujoco = require("mujoco")
@@ -193,6 +229,7 @@ def build_spec(robot: Robot, torque_limit: float | None = None) -> Any:
     base.add_freejoint().name = "root"
     _weld_fingers(spec)
     _add_soles(spec)
+    _add_self_collision(spec)
     _add_visuals(spec, robot)
     _add_actuators(spec, torque_limits_by_joint(robot, torque_limit))
     _add_world(spec)

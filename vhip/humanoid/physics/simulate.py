@@ -185,6 +185,7 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
     plan: NDArray | None = None
     plan_start = 0
     fell_at: float | None = None
+    balance.compute(balance.rest_point(), np.zeros(3))  # load the compiled solver before timing
     wall = time.perf_counter()
     for k in progress_bar(range(steps), total=steps, desc="physics", enabled=progress):
         t = k * TIMESTEP
@@ -257,9 +258,11 @@ class _Recorder:
             self.sole_tilt = max(self.sole_tilt, tilt(d.geom_xmat[i].reshape(3, 3)))
         self.sole_tilt_max = max(self.sole_tilt_max, self.sole_tilt)
         self.pelvis_tilt = tilt(d.xmat[pelvis].reshape(3, 3))
-        for c in d.contact[: d.ncon]:
-            b1, b2 = m.geom_bodyid[c.geom1], m.geom_bodyid[c.geom2]
-            if b1 and b2:  # two robot bodies: a self-collision
+        if d.ncon:
+            geoms = d.contact.geom[: d.ncon]
+            bodies = m.geom_bodyid[geoms]
+            robot = np.all(bodies > 0, axis=1)  # two robot bodies in contact: a self-collision
+            for b1, b2 in bodies[robot]:
                 self.self_collision = True
                 self.collision_pairs.add(tuple(sorted((m.body(b1).name, m.body(b2).name))))
 

@@ -236,14 +236,16 @@ class WholeBodyQP:
             kp, kd = w.orientation_gains
             error = rotation_error(R, targets.orientations[name])
             rows.append((weight, J[3:], kp * error - kd * (J[3:] @ v) - drift[3:]))
-        kp, kd = w.posture_gains
-        q_err = self.pin.difference(self.model, self._q, targets.posture)[6:]
-        rows.append((w.posture, np.eye(nv)[6:], kp * q_err - kd * v[6:]))
         P = np.zeros((nx, nx))
         c = np.zeros(nx)
         for weight, A, b in rows:
             P[:nv, :nv] += weight * (A.T @ A)
             c[:nv] -= weight * (A.T @ b)
+        kp, kd = w.posture_gains  # posture: identity rows on the joints
+        q_err = self.pin.difference(self.model, self._q, targets.posture)[6:]
+        joints = np.arange(6, nv)
+        P[joints, joints] += w.posture
+        c[6:nv] -= w.posture * (kp * q_err - kd * v[6:])
         P[np.arange(nv), np.arange(nv)] += w.acceleration
         fi = np.arange(nv, nv + 3 * nc)
         P[fi, fi] += w.force
