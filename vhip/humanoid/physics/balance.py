@@ -24,8 +24,8 @@ from ...control.actuation import ActuationLimits, actuation_limits, ankle_in_sol
 from ...exceptions import NoSolutionFound
 from ...model import Contact
 from ..robot import SOLE_HALF_SIZES, Robot
+from .options import CONTROLLERS
 
-CONTROLLERS = ("vhip", "dcm")
 #: Point-mass stiffness bounds, as multiples of g (the paper's [0.1 g, 2 g]).
 LAMBDA_BOUNDS = (0.1, 2.0)
 #: CoP safety margin to the sole edges [m] (a CoP planned on the edge tips the foot).

@@ -203,7 +203,7 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
             rec.qp_failures += not result.solved
             tau = result.tau
             physics.state.controls(tau, d.ctrl)
-        if plan is None and (push_start < 0 and k == 0 or push_start >= 0 and k == push_start + push_steps):
+        if plan is None and ((push_start < 0 and k == 0) or (push_start >= 0 and k == push_start + push_steps)):
             plan_start = k
             plan = point_mass_plan(planner, state.com, state.com_velocity, (steps - k) // control_every + 1, g)
         d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0

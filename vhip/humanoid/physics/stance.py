@@ -19,8 +19,8 @@ from numpy.typing import NDArray
 from ..._optional import require
 from ..errors import IKError
 from ..robot import Robot
+from .options import SUPPORTS
 
-SUPPORTS = ("one", "two")
 #: Lateral distance between the sole centres [m] (two feet; and the lifted foot's target).
 FEET_SEPARATION = 0.19
 #: Height of the lifted sole above the floor [m].

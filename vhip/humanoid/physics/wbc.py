@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -284,7 +284,7 @@ class WholeBodyQP:
         qpsolvers = require("qpsolvers")
         try:
             return qpsolvers.solve_qp(P, c, G, h, A, b, solver=self.solver)
-        except Exception:  # noqa: BLE001 - a failed solve falls back to gravity compensation
+        except Exception:
             return None
 
     @staticmethod
