@@ -41,7 +41,7 @@ def physics_options(args: argparse.Namespace) -> Any:
         if not all(math.isfinite(x) for x in push) or math.hypot(*push) > MAX_PUSH:
             raise bad_option("--push", list(push), f"must be finite, with a magnitude <= {MAX_PUSH:g} m/s")
     push_time = PUSH_TIME if getattr(args, "push_time", None) is None else args.push_time
-    if not (math.isfinite(push_time) and 0.0 <= push_time < duration):
+    if not (math.isfinite(push_time) and 0.0 <= push_time and (push is None or push_time < duration)):
         raise bad_option("--push-time", push_time, f"must be in [0, duration = {duration:g}) s")
     torque = getattr(args, "torque_limit", None)
     if torque is not None and not (math.isfinite(torque) and 0.0 < torque <= MAX_TORQUE):
