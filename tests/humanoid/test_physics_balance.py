@@ -76,8 +76,13 @@ def test_too_large_a_push_is_a_fall_not_an_exception(one_foot):
     ],
 )
 def test_bad_options_exit_2_before_simulating(argv, tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "vhip.humanoid", *argv], capture_output=True, text=True,
-                          cwd=tmp_path, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, "-m", "vhip.humanoid", *argv],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        timeout=60,
+    )
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("vhip: error:"), proc.stderr
@@ -86,7 +91,19 @@ def test_bad_options_exit_2_before_simulating(argv, tmp_path):
 def test_physics_options_parsed():
     from vhip.humanoid.physics.command import physics_options
 
-    options = physics_options(parsed_args("--physics", "--support", "two", "--push", "0.3", "0.1",
-                                          "--torque-limit", "150", "--controller", "dcm"))
+    options = physics_options(
+        parsed_args(
+            "--physics",
+            "--support",
+            "two",
+            "--push",
+            "0.3",
+            "0.1",
+            "--torque-limit",
+            "150",
+            "--controller",
+            "dcm",
+        )
+    )
     assert options.support == "two" and options.push == (0.3, 0.1) and options.torque_limit == 150.0
     assert options.controller == "dcm" and not options.record

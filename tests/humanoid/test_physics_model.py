@@ -27,8 +27,9 @@ def states(physics):
     model = physics.robot.model
     out = []
     for _ in range(3):
-        q = pin.randomConfiguration(model, np.maximum(model.lowerPositionLimit, -2),
-                                    np.minimum(model.upperPositionLimit, 2))
+        q = pin.randomConfiguration(
+            model, np.maximum(model.lowerPositionLimit, -2), np.minimum(model.upperPositionLimit, 2)
+        )
         q[:3] = rng.normal(size=3)
         v = rng.normal(size=model.nv)
         data = mujoco.MjData(physics.model)
@@ -42,7 +43,9 @@ def test_structure(physics):
     m = physics.model
     assert (m.nq, m.nv, m.nu, m.neq) == (39, 38, 32, 0)  # free base, fingers welded, no mimic equality
     assert sum(m.body_mass) == pytest.approx(physics.robot.mass, abs=1e-10)
-    floor_bits = [m.geom(i).name for i in range(m.ngeom) if m.geom_contype[i] & 1 or m.geom_conaffinity[i] & 1]
+    floor_bits = [
+        m.geom(i).name for i in range(m.ngeom) if m.geom_contype[i] & 1 or m.geom_conaffinity[i] & 1
+    ]
     assert sorted(floor_bits) == ["floor", "l_sole", "r_sole"]  # the only contact with the ground
     capsules = [m.geom(i).name for i in range(m.ngeom) if m.geom_contype[i] & ~1]
     assert len(capsules) == 5  # thighs, shanks, torso: leg-to-leg and leg-to-torso collisions

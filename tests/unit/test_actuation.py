@@ -98,8 +98,19 @@ def test_stiffness_bounds_from_leg_torques():
 
 
 def test_actuation_limits_chain():
-    limits = act.actuation_limits([SOLE], [ANKLE], 62.4, 0.1 * G, 2 * G, 0.78, 0.8, G,
-                                  leg_lever_arms=[0.15], leg_torque_limits=[100.0], cop_margin=0.01)
+    limits = act.actuation_limits(
+        [SOLE],
+        [ANKLE],
+        62.4,
+        0.1 * G,
+        2 * G,
+        0.78,
+        0.8,
+        G,
+        leg_lever_arms=[0.15],
+        leg_torque_limits=[100.0],
+        cop_margin=0.01,
+    )
     assert limits.lambda_max == pytest.approx(100.0 / (62.4 * 0.8 * 0.15))
     assert limits.normal_force_max == pytest.approx(62.4 * limits.lambda_max * 0.8)
     front = limits.cop_region.world_vertices[:, 0].max()
@@ -108,8 +119,9 @@ def test_actuation_limits_chain():
 
 def test_braking_fallback():
     region = act.cop_region(SOLE, ANKLE, 950.0, margin=0.01)
-    controls = act.braking_fallback(region, [0.05, 0.0, 0.7], [1.0, 0.0, -0.5], 0.1 * G, 2 * G, 0.78, G,
-                                    "no capture solution")
+    controls = act.braking_fallback(
+        region, [0.05, 0.0, 0.7], [1.0, 0.0, -0.5], 0.1 * G, 2 * G, 0.78, G, "no capture solution"
+    )
     assert controls.fallback == "no capture solution" and controls.status == "fallback"
     assert controls.cop[0] == pytest.approx(region.world_vertices[:, 0].max())  # front edge: braking
     assert controls.lambda_i == pytest.approx(2 * G)  # falling and low: maximal stiffness

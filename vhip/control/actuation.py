@@ -139,7 +139,9 @@ def normal_force_bound(mass: float, lambda_max: float, height: float) -> float:
     return m * lam * z
 
 
-def clip_polygon(vertices: NDArray[np.float64], normal: NDArray[np.float64], offset: float) -> NDArray[np.float64]:
+def clip_polygon(
+    vertices: NDArray[np.float64], normal: NDArray[np.float64], offset: float
+) -> NDArray[np.float64]:
     """The part of a convex polygon (k x 2, in order) where ``normal . p <= offset`` (Sutherland-Hodgman)."""
     out = []
     k = len(vertices)
@@ -156,7 +158,7 @@ def clip_polygon(vertices: NDArray[np.float64], normal: NDArray[np.float64], off
 def ankle_halfplanes(
     ankle: AnkleGeometry, normal_force: float, tangential_ratio: float, reach: float
 ) -> list[tuple[NDArray[np.float64], float]]:
-    r"""Half-planes ``(w, beta)``, each meaning :math:`w \cdot \mathbf{p}_{xy} \leq \beta`, of the ankle torques.
+    r"""Half-planes ``(w, beta)`` of the ankle torques, each :math:`w \cdot \mathbf{p}_{xy} \leq \beta`.
 
     Two per joint axis (module docstring), in the sole frame's xy-coordinates.
 
@@ -180,7 +182,8 @@ def ankle_halfplanes(
         beta = limit / normal_force - tangential
         if not beta > 0.0:
             raise ProblemError(
-                "torque_limits", ankle.torque_limits.tolist(),
+                "torque_limits",
+                ankle.torque_limits.tolist(),
                 f"an ankle torque of {limit:g} N m cannot hold a normal force of {normal_force:.4g} N with "
                 f"tangential ratio {tangential_ratio:g}: lower the stiffness bound or the tangential ratio",
             )
@@ -270,7 +273,9 @@ def cop_region(
         region = clip_polygon(region, w, beta)
     region = _polygon(region)
     if len(region) < 3:
-        raise ProblemError("normal_force", force, "the ankle torques and the margin leave no CoP region on the sole")
+        raise ProblemError(
+            "normal_force", force, "the ankle torques and the margin leave no CoP region on the sole"
+        )
     return _region_contact(sole, region, position)
 
 
@@ -305,7 +310,10 @@ def support_region(regions: Sequence[Contact], position: str | ArrayLike = "cent
         raise ProblemError("regions", regions, "give at least one region")
     base = regions[0]
     for other in regions[1:]:
-        if abs(float(other.normal @ base.normal) - 1.0) > 1e-6 or abs(base.height_above(other.position)) > 1e-6:
+        if (
+            abs(float(other.normal @ base.normal) - 1.0) > 1e-6
+            or abs(base.height_above(other.position)) > 1e-6
+        ):
             raise ProblemError("regions", [r.position.tolist() for r in regions], "must lie on one plane")
     points = np.vstack([(base.rotation[:, :2].T @ (r.world_vertices - base.position).T).T for r in regions])
     hull = _polygon(points[ConvexHull(points).vertices])
@@ -367,8 +375,11 @@ def stiffness_bounds(
         if arm > _TINY:
             hi = min(hi, float(limit) / (m * length * float(arm)))
     if not lo <= rest <= hi:
-        raise ProblemError("torque_limits", limits.tolist(),
-                           f"the legs hold lambda <= {hi:.4g} s^-2, below the rest stiffness {rest:.4g} s^-2")
+        raise ProblemError(
+            "torque_limits",
+            limits.tolist(),
+            f"the legs hold lambda <= {hi:.4g} s^-2, below the rest stiffness {rest:.4g} s^-2",
+        )
     return lo, hi
 
 
@@ -406,15 +417,18 @@ def actuation_limits(
     g = check.positive("gravity", gravity, unit="m s^-2")
     z_f = check.positive("target_height", target_height, unit="m")
     if len(np.atleast_1d(leg_lever_arms)):
-        lo, hi = stiffness_bounds(mass, lambda_min, lambda_max, max_height, leg_lever_arms, leg_torque_limits,
-                                  g / z_f)
+        lo, hi = stiffness_bounds(
+            mass, lambda_min, lambda_max, max_height, leg_lever_arms, leg_torque_limits, g / z_f
+        )
     else:
         lo, hi = float(lambda_min), float(lambda_max)
     force = normal_force_bound(mass, hi, max_height)
     if len(soles) != len(ankles) or not soles:
         raise ProblemError("ankles", len(ankles), f"give one ankle per sole ({len(soles)} soles)")
-    regions = [cop_region(sole, ankle, force, tangential_ratio, cop_margin, "centre")
-               for sole, ankle in zip(soles, ankles, strict=True)]
+    regions = [
+        cop_region(sole, ankle, force, tangential_ratio, cop_margin, "centre")
+        for sole, ankle in zip(soles, ankles, strict=True)
+    ]
     single = len(regions) == 1 and isinstance(position, str) and position == "centre"
     region = regions[0] if single else support_region(regions, position)
     return ActuationLimits(region, lo, hi, force, float(cop_margin))
@@ -456,8 +470,17 @@ def braking_fallback(
     ex = -(c - cop)[:2]
     norm = float(np.linalg.norm(ex))
     e_x = (float(ex[0] / norm), float(ex[1] / norm)) if norm > 0.0 else (1.0, 0.0)
-    return Controls(cop=cop, lambda_i=lam, omega_i=math.sqrt(lam), com=c, contact=region, gravity=g, mass=mass,
-                    e_x=e_x, fallback=reason)
+    return Controls(
+        cop=cop,
+        lambda_i=lam,
+        omega_i=math.sqrt(lam),
+        com=c,
+        contact=region,
+        gravity=g,
+        mass=mass,
+        e_x=e_x,
+        fallback=reason,
+    )
 
 
 __all__ = [

@@ -123,9 +123,19 @@ def planning_limits(
     height = target_height + HEIGHT_ALLOWANCE
     position = "centre" if rest_cop is None else rest_cop
     limits = actuation_limits(
-        soles, ankles, robot.mass, lo * gravity, hi * gravity, target_height, height, gravity,
-        leg_lever_arms=arms, leg_torque_limits=arm_limits, cop_margin=cop_margin,
-        tangential_ratio=TANGENTIAL_RATIO, position=position,
+        soles,
+        ankles,
+        robot.mass,
+        lo * gravity,
+        hi * gravity,
+        target_height,
+        height,
+        gravity,
+        leg_lever_arms=arms,
+        leg_torque_limits=arm_limits,
+        cop_margin=cop_margin,
+        tangential_ratio=TANGENTIAL_RATIO,
+        position=position,
     )
     from ...control.actuation import support_region
 
@@ -164,11 +174,25 @@ class BalanceController:
         self.gravity = gravity
         self.mass = mass
         if kind == "vhip":
-            self.controller = Stabilizer3D(self.region, target_height, self.lambda_min, self.lambda_max,
-                                           gravity=gravity, cop_gain="adaptive", mass=mass)
+            self.controller = Stabilizer3D(
+                self.region,
+                target_height,
+                self.lambda_min,
+                self.lambda_max,
+                gravity=gravity,
+                cop_gain="adaptive",
+                mass=mass,
+            )
         else:
-            self.controller = DCMController(self.region, target_height, self.lambda_min, self.lambda_max,
-                                            gravity=gravity, gain=DCM_GAIN, mass=mass)
+            self.controller = DCMController(
+                self.region,
+                target_height,
+                self.lambda_min,
+                self.lambda_max,
+                gravity=gravity,
+                gain=DCM_GAIN,
+                mass=mass,
+            )
         self.fallbacks: list[FallbackEvent] = []
 
     def rest_point(self) -> NDArray[np.float64]:
@@ -182,9 +206,26 @@ class BalanceController:
         except NoSolutionFound as exc:
             reason = str(exc).split(":")[0]
             self.fallbacks.append(FallbackEvent(t, reason))
-            return braking_fallback(self.region, com, comd, self.lambda_min, self.lambda_max, self.target_height,
-                                    self.gravity, reason, self.mass)
+            return braking_fallback(
+                self.region,
+                com,
+                comd,
+                self.lambda_min,
+                self.lambda_max,
+                self.target_height,
+                self.gravity,
+                reason,
+                self.mass,
+            )
 
 
-__all__ = ["CONTROLLERS", "COP_MARGIN", "LAMBDA_BOUNDS", "BalanceController", "FallbackEvent", "PlanningLimits",
-           "planning_limits", "sole_contact"]
+__all__ = [
+    "CONTROLLERS",
+    "COP_MARGIN",
+    "LAMBDA_BOUNDS",
+    "BalanceController",
+    "FallbackEvent",
+    "PlanningLimits",
+    "planning_limits",
+    "sole_contact",
+]

@@ -47,31 +47,47 @@ def physics_options(args: argparse.Namespace) -> Any:
     if torque is not None and not (math.isfinite(torque) and 0.0 < torque <= MAX_TORQUE):
         raise bad_option("--torque-limit", torque, f"must be a torque in (0, {MAX_TORQUE:g}] N m")
     if scenario == "tilted":
-        raise HumanoidOptionError("--scenario tilted: the tilted foothold is not available under physics yet "
-                                  "(see HUMANOID_STATUS.md)")
-    check_paths(video=(args.video, (".mp4", ".gif")), html=(args.html, (".html", ".htm")),
-                json=(getattr(args, "json", None), (".json",)))
+        raise HumanoidOptionError(
+            "--scenario tilted: the tilted foothold is not available under physics yet "
+            "(see HUMANOID_STATUS.md)"
+        )
+    check_paths(
+        video=(args.video, (".mp4", ".gif")),
+        html=(args.html, (".html", ".htm")),
+        json=(getattr(args, "json", None), (".json",)),
+    )
     record = args.video is not None or args.html is not None
-    return RunOptions(support=support, push=push, push_time=push_time, torque_limit=torque,
-                      controller=controller, duration=duration, record=record)
+    return RunOptions(
+        support=support,
+        push=push,
+        push_time=push_time,
+        torque_limit=torque,
+        controller=controller,
+        duration=duration,
+        record=record,
+    )
 
 
 def format_physics(m: dict[str, Any]) -> str:
     """Human-readable summary of a physics run."""
-    push = "none" if not m["push"] else f"({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:g} s"
+    push = (
+        "none" if not m["push"] else f"({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:g} s"
+    )
     rest = f"yes, {m['time_to_rest']:.2f} s after the push" if m["came_to_rest"] else "no"
     mean = (m["qp_solve_time_mean"] or 0.0) * 1e3
     stab = (m["stabilizer_solve_time_mean"] or 0.0) * 1e6
+    collisions = "YES " + ", ".join(m["self_collision_pairs"]) if m["self_collision"] else "none"
     lines = [
         f"vhip humanoid --physics: JVRC-1 in MuJoCo, {m['support']} foot, {m['controller']} + whole-body QP, "
         f"torque limit {m['torque_limit']:g} N m",
         f"  push               {push}",
-        f"  fell               {'YES at %.2f s' % m['fall_time'] if m['fell'] else 'no'}",
+        f"  fell               {'YES at {:.2f} s'.format(m['fall_time']) if m['fell'] else 'no'}",
         f"  came to rest       {rest}",
         f"  CoM vs point mass  {m['com_deviation_max'] * 1e3:.1f} mm (max)",
         f"  peak torque        {m['peak_torque_ratio'] * 100:.0f}% of the limit",
-        f"  stance sole        slip {m['sole_slip_max'] * 1e3:.2f} mm, tilt {math.degrees(m['sole_tilt_max']):.2f} deg",
-        f"  self-collision     {'YES ' + ', '.join(m['self_collision_pairs']) if m['self_collision'] else 'none'}",
+        f"  stance sole        slip {m['sole_slip_max'] * 1e3:.2f} mm, "
+        f"tilt {math.degrees(m['sole_tilt_max']):.2f} deg",
+        f"  self-collision     {collisions}",
         f"  fallback cycles    {m['fallback_cycles']} (no capture plan: braking action applied)",
         f"  solve times        stabilizer {stab:.0f} us, QP {mean:.2f} ms (mean); real-time factor "
         f"{m['real_time_factor']:.2f}",

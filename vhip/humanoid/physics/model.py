@@ -38,10 +38,25 @@ from ..scene import visual_meshes
 
 #: Rotor inertia per joint suffix [kg m^2] (values of the public jvrc_mj_description model).
 ARMATURE = {
-    "HIP_P": 0.1925, "HIP_R": 0.1813, "HIP_Y": 0.1237, "KNEE": 0.1305, "ANKLE_R": 0.0653, "ANKLE_P": 0.1337,
-    "WAIST_Y": 0.1221, "WAIST_P": 0.1813, "WAIST_R": 0.1054, "NECK_Y": 0.0567, "NECK_R": 0.0596,
-    "NECK_P": 0.0596, "SHOULDER_P": 0.1210, "SHOULDER_R": 0.1210, "SHOULDER_Y": 0.1231, "ELBOW_P": 0.1054,
-    "ELBOW_Y": 0.1240, "WRIST_R": 0.0876, "WRIST_Y": 0.1240,
+    "HIP_P": 0.1925,
+    "HIP_R": 0.1813,
+    "HIP_Y": 0.1237,
+    "KNEE": 0.1305,
+    "ANKLE_R": 0.0653,
+    "ANKLE_P": 0.1337,
+    "WAIST_Y": 0.1221,
+    "WAIST_P": 0.1813,
+    "WAIST_R": 0.1054,
+    "NECK_Y": 0.0567,
+    "NECK_R": 0.0596,
+    "NECK_P": 0.0596,
+    "SHOULDER_P": 0.1210,
+    "SHOULDER_R": 0.1210,
+    "SHOULDER_Y": 0.1231,
+    "ELBOW_P": 0.1054,
+    "ELBOW_Y": 0.1240,
+    "WRIST_R": 0.0876,
+    "WRIST_Y": 0.1240,
 }
 #: Viscous joint damping [N m s/rad].
 JOINT_DAMPING = 0.2
@@ -68,7 +83,7 @@ def mujoco_block(urdf: str) -> str:
     match = re.search(r"<robot\b[^>]*>", urdf)
     if match is None:
         raise ModelError("the JVRC-1 URDF has no <robot> element")
-    return urdf[: match.end()] + block + urdf[match.end():]
+    return urdf[: match.end()] + block + urdf[match.end() :]
 
 
 def torque_limits_by_joint(robot: Robot, torque_limit: float | None) -> dict[str, float]:
@@ -182,8 +197,14 @@ def _add_self_collision(spec: Any) -> None:
     for side, bits in (("R_", RIGHT_LEG_BITS), ("L_", LEFT_LEG_BITS)):
         for body_name, (child, radius) in LEG_CAPSULES.items():
             end = np.asarray(spec.body(side + child).pos, dtype=float)
-            _capsule(spec.body(side + body_name), (0.0, 0.0, 0.0), end.tolist(), radius, bits,
-                     f"{side}{body_name}_capsule")
+            _capsule(
+                spec.body(side + body_name),
+                (0.0, 0.0, 0.0),
+                end.tolist(),
+                radius,
+                bits,
+                f"{side}{body_name}_capsule",
+            )
     start, end, radius = TORSO_CAPSULE
     _capsule(spec.body("WAIST_R_S"), start, end, radius, TORSO_BITS, "torso_capsule")
 
@@ -265,8 +286,9 @@ class StateMap:
         mujoco = require("mujoco")
         nq, nv = pin_model.nq, pin_model.nv
         if (mj_model.nq, mj_model.nv) != (nq, nv):
-            raise ModelError(f"MuJoCo (nq {mj_model.nq}, nv {mj_model.nv}) and Pinocchio (nq {nq}, nv {nv}) "
-                             "models differ")
+            raise ModelError(
+                f"MuJoCo (nq {mj_model.nq}, nv {mj_model.nv}) and Pinocchio (nq {nq}, nv {nv}) models differ"
+            )
         self.q_index = np.zeros(nq - 7, dtype=int)  # pinocchio q[7 + i] = mujoco qpos[q_index[i]]
         self.v_index = np.zeros(nv - 6, dtype=int)
         self.actuator = np.zeros(nv - 6, dtype=int)  # actuator of pinocchio dof 6 + i
@@ -304,7 +326,7 @@ class StateMap:
         qvel[self.v_index] = v[6:]
 
     def velocity_jacobian(self, qpos: NDArray) -> NDArray[np.float64]:
-        """T such that MuJoCo qvel = T @ Pinocchio v (block R on the base's linear velocity, a permutation)."""
+        """T with MuJoCo qvel = T @ Pinocchio v (R on the base's linear velocity, then a permutation)."""
         nv = len(self.v_index) + 6
         T = np.zeros((nv, nv))
         T[:3, :3] = quat_matrix(qpos[3:7])
@@ -320,11 +342,13 @@ class StateMap:
 def quat_matrix(wxyz: NDArray) -> NDArray[np.float64]:
     """Rotation matrix of a unit quaternion (w, x, y, z)."""
     w, x, y, z = wxyz
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
-    ])
+    return np.array(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    )
 
 
 def build_model(torque_limit: float | None = None, robot: Robot | None = None) -> PhysicsModel:
@@ -358,6 +382,17 @@ def build_model(torque_limit: float | None = None, robot: Robot | None = None) -
 
 
 __all__ = [
-    "ARMATURE", "BASE_BODY", "FRICTION", "JOINT_DAMPING", "SOLE_GEOMS", "TIMESTEP", "PhysicsModel",
-    "StateMap", "build_model", "build_spec", "quat_matrix", "strip_geometry", "torque_limits_by_joint",
+    "ARMATURE",
+    "BASE_BODY",
+    "FRICTION",
+    "JOINT_DAMPING",
+    "SOLE_GEOMS",
+    "TIMESTEP",
+    "PhysicsModel",
+    "StateMap",
+    "build_model",
+    "build_spec",
+    "quat_matrix",
+    "strip_geometry",
+    "torque_limits_by_joint",
 ]

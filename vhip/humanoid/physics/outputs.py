@@ -15,8 +15,14 @@ from .simulate import RunResult
 def caption_lines(result: RunResult, t: float) -> list[str]:
     """Caption of a frame at time ``t`` [s]."""
     m = result.metrics
-    push = "no push" if not m["push"] else f"push ({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:.1f} s"
-    verdict = f"FELL at {m['fall_time']:.2f} s" if m["fell"] else "recovered" if m["came_to_rest"] else "standing"
+    push = (
+        "no push"
+        if not m["push"]
+        else f"push ({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:.1f} s"
+    )
+    verdict = (
+        f"FELL at {m['fall_time']:.2f} s" if m["fell"] else "recovered" if m["came_to_rest"] else "standing"
+    )
     return [
         f"JVRC-1 in MuJoCo, {m['support']} foot support, {m['controller']} + whole-body QP   t = {t:.2f} s",
         f"{push}; torque limit {m['torque_limit']:.0f} N m; {verdict}",
@@ -24,8 +30,9 @@ def caption_lines(result: RunResult, t: float) -> list[str]:
     ]
 
 
-def render_physics_video(result: RunResult, path: str, fps: float, width: int, height: int,
-                         progress: bool | None = None) -> int:
+def render_physics_video(
+    result: RunResult, path: str, fps: float, width: int, height: int, progress: bool | None = None
+) -> int:
     """Render the recorded frames of a physics run to a video; returns the number of frames."""
     offscreen_gl()
     mujoco = require("mujoco")
@@ -36,7 +43,9 @@ def render_physics_video(result: RunResult, path: str, fps: float, width: int, h
     polygon = result.polygon + np.array([0.0, 0.0, 0.002])
     try:
         with VideoWriter(path, fps) as writer:
-            for n, frame in enumerate(progress_bar(frames, total=len(frames), desc="video", enabled=progress)):
+            for n, frame in enumerate(
+                progress_bar(frames, total=len(frames), desc="video", enabled=progress)
+            ):
                 data.qpos[:] = frame.qpos
                 mujoco.mj_kinematics(model, data)
                 trail = np.array([f.com_ref for f in frames[: n + 1 : 3]])
@@ -68,11 +77,19 @@ def write_physics_html(result: RunResult, path: str, fps: float) -> int:
         f"peak torque {m['peak_torque_ratio'] * 100:.0f}% of the limit"
     )
     return write_player(
-        result.physics.robot, path, np.array([f.t for f in frames]), qs, np.array([f.com for f in frames]),
-        np.array([f.com_ref for f in frames]), np.array([f.cop for f in frames]),
-        result.polygon + np.array([0.0, 0.0, 0.002]), fps,
-        f"JVRC-1 under real dynamics (MuJoCo): {m['controller']} + whole-body inverse-dynamics QP", caption,
-        floor=0.0, target=(0.0, 0.0, 0.6),
+        result.physics.robot,
+        path,
+        np.array([f.t for f in frames]),
+        qs,
+        np.array([f.com for f in frames]),
+        np.array([f.com_ref for f in frames]),
+        np.array([f.cop for f in frames]),
+        result.polygon + np.array([0.0, 0.0, 0.002]),
+        fps,
+        f"JVRC-1 under real dynamics (MuJoCo): {m['controller']} + whole-body inverse-dynamics QP",
+        caption,
+        floor=0.0,
+        target=(0.0, 0.0, 0.6),
     )
 
 

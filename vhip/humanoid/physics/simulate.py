@@ -122,13 +122,34 @@ def setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
     q = standing_pose(robot, support, com_guess, pelvis_roll=rolls[0], torso_roll=rolls[1])
     kwargs = {} if options.cop_margin is None else {"cop_margin": options.cop_margin}
     rest_cop = feet if options.support == "two" else None
-    first = planning_limits(robot, q, support.stance, physics.torque_limits, options.target_height,
-                            DEFAULT_GRAVITY, rest_cop, **kwargs)
+    first = planning_limits(
+        robot,
+        q,
+        support.stance,
+        physics.torque_limits,
+        options.target_height,
+        DEFAULT_GRAVITY,
+        rest_cop,
+        **kwargs,
+    )
     rest = first.limits.cop_region.position
-    q = standing_pose(robot, support, rest + np.array([0.0, 0.0, options.target_height]), pelvis_roll=rolls[0],
-                      torso_roll=rolls[1])
-    limits = planning_limits(robot, q, support.stance, physics.torque_limits, options.target_height,
-                             DEFAULT_GRAVITY, rest, **kwargs)
+    q = standing_pose(
+        robot,
+        support,
+        rest + np.array([0.0, 0.0, options.target_height]),
+        pelvis_roll=rolls[0],
+        torso_roll=rolls[1],
+    )
+    limits = planning_limits(
+        robot,
+        q,
+        support.stance,
+        physics.torque_limits,
+        options.target_height,
+        DEFAULT_GRAVITY,
+        rest,
+        **kwargs,
+    )
     return Setup(physics, support, q, limits, options)
 
 
@@ -168,12 +189,12 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
     sole_ids = {name: m.geom(name).id for name in ("r_sole", "l_sole")}
     swing = {name: support.poses[name] for name in support.swing}
     orientations = {name: robot.frame_pose(q0, name)[1] for name in ("PELVIS_S", "WAIST_R_S")}
-    steps = int(round(options.duration / TIMESTEP))
-    qp_every = int(round(QP_PERIOD / TIMESTEP))
-    control_every = int(round(CONTROL_PERIOD / TIMESTEP))
-    record_every = max(1, int(round(1.0 / (RECORD_FPS * TIMESTEP))))
-    push_start = int(round(options.push_time / TIMESTEP)) if options.push else -1
-    push_steps = int(round(PUSH_DURATION / TIMESTEP))
+    steps = round(options.duration / TIMESTEP)
+    qp_every = round(QP_PERIOD / TIMESTEP)
+    control_every = round(CONTROL_PERIOD / TIMESTEP)
+    record_every = max(1, round(1.0 / (RECORD_FPS * TIMESTEP)))
+    push_start = round(options.push_time / TIMESTEP) if options.push else -1
+    push_steps = round(PUSH_DURATION / TIMESTEP)
     push_force = np.zeros(3)
     if options.push:
         push_force[:2] = robot.mass * np.asarray(options.push, dtype=float) / PUSH_DURATION
@@ -203,18 +224,25 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
             rec.qp_failures += not result.solved
             tau = result.tau
             physics.state.controls(tau, d.ctrl)
-        if plan is None and ((push_start < 0 and k == 0) or (push_start >= 0 and k == push_start + push_steps)):
+        if plan is None and (
+            (push_start < 0 and k == 0) or (push_start >= 0 and k == push_start + push_steps)
+        ):
             plan_start = k
-            plan = point_mass_plan(planner, state.com, state.com_velocity, (steps - k) // control_every + 1, g)
+            plan = point_mass_plan(
+                planner, state.com, state.com_velocity, (steps - k) // control_every + 1, g
+            )
         d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0
         if k == 0:
             initial_soles = {name: d.geom_xpos[i].copy() for name, i in sole_ids.items()}
         if k % control_every == 0 and plan is not None:
-            rec.deviation = max(rec.deviation, float(np.linalg.norm(state.com - plan[(k - plan_start)
-                                                                                    // control_every])))
+            rec.deviation = max(
+                rec.deviation, float(np.linalg.norm(state.com - plan[(k - plan_start) // control_every]))
+            )
         rec.step(d, m, physics, support, sole_ids, initial_soles, pelvis)
         if k % record_every == 0 and options.record:
-            ref = plan[min(len(plan) - 1, (k - plan_start) // control_every)] if plan is not None else state.com
+            ref = (
+                plan[min(len(plan) - 1, (k - plan_start) // control_every)] if plan is not None else state.com
+            )
             frames.append(Frame(t, d.qpos.copy(), state.com.copy(), ref.copy(), np.array(controls.cop)))
         if k % control_every == 0:
             rec.rest(t, state.com, state.com_velocity, balance.rest_point(), k >= push_start + push_steps)
@@ -246,8 +274,16 @@ class _Recorder:
         self.collision_pairs: set[tuple[str, str]] = set()
         self.rest_since: float | None = None
 
-    def step(self, d: Any, m: Any, physics: PhysicsModel, support: Support, sole_ids: dict, initial: dict,
-             pelvis: int) -> None:
+    def step(
+        self,
+        d: Any,
+        m: Any,
+        physics: PhysicsModel,
+        support: Support,
+        sole_ids: dict,
+        initial: dict,
+        pelvis: int,
+    ) -> None:
         limits = physics.torque_limits
         force = d.actuator_force[physics.state.actuator]
         self.torque_ratio = max(self.torque_ratio, float(np.max(np.abs(force) / limits)))
@@ -273,8 +309,16 @@ class _Recorder:
         elif self.rest_since is None:
             self.rest_since = t
 
-    def metrics(self, options: RunOptions, physics: PhysicsModel, balance: BalanceController,
-                fell_at: float | None, simulated: float, elapsed: float, ready: Setup) -> dict[str, Any]:
+    def metrics(
+        self,
+        options: RunOptions,
+        physics: PhysicsModel,
+        balance: BalanceController,
+        fell_at: float | None,
+        simulated: float,
+        elapsed: float,
+        ready: Setup,
+    ) -> dict[str, Any]:
         qp = np.array(self.qp_times)
         stab = np.array(self.stabilizer_times)
         fell = fell_at is not None
@@ -289,8 +333,9 @@ class _Recorder:
             "fell": fell,
             "fall_time": fell_at,
             "came_to_rest": (not fell) and self.rest_since is not None,
-            "time_to_rest": None if fell or self.rest_since is None else
-            (self.rest_since - (options.push_time if options.push else 0.0)),
+            "time_to_rest": None
+            if fell or self.rest_since is None
+            else (self.rest_since - (options.push_time if options.push else 0.0)),
             "com_deviation_max": self.deviation,
             "peak_torque_ratio": self.torque_ratio,
             "sole_slip_max": self.slip,
@@ -314,5 +359,19 @@ class _Recorder:
         }
 
 
-__all__ = ["CONTROL_PERIOD", "DURATION", "PUSH_DURATION", "PUSH_TIME", "QP_PERIOD", "TARGET_HEIGHT", "Frame",
-           "RunOptions", "RunResult", "Setup", "point_mass_plan", "run", "setup", "tilt"]
+__all__ = [
+    "CONTROL_PERIOD",
+    "DURATION",
+    "PUSH_DURATION",
+    "PUSH_TIME",
+    "QP_PERIOD",
+    "TARGET_HEIGHT",
+    "Frame",
+    "RunOptions",
+    "RunResult",
+    "Setup",
+    "point_mass_plan",
+    "run",
+    "setup",
+    "tilt",
+]

@@ -1,4 +1,4 @@
-"""Supports and the initial standing pose: which soles are on the floor, where, and the CoM above the rest CoP.
+"""Supports and the initial standing pose: which soles are on the floor, the CoM above the rest CoP.
 
 * ``one``: the right sole on the floor, the left one lifted :data:`LIFT_HEIGHT`
   under the left hip;

@@ -10,7 +10,8 @@ acceleration satisfy them):
 
 * floating-base dynamics, the first six rows of
   :math:`M \ddot{\mathbf{q}} + \mathbf{h} = S^\top \boldsymbol{\tau} + \sum_k J_k^\top \mathbf{f}_k`;
-* torque limits on :math:`\boldsymbol{\tau} = M_a \ddot{\mathbf{q}} + \mathbf{h}_a - \sum_k J_{k,a}^\top \mathbf{f}_k`
+* torque limits on
+  :math:`\boldsymbol{\tau} = M_a \ddot{\mathbf{q}} + \mathbf{h}_a - \sum_k J_{k,a}^\top \mathbf{f}_k`
   (:math:`\mathbf{h}` includes the joint damping);
 * a friction pyramid (:data:`FRICTION`) and a minimum normal force per corner;
 * swing-sole clearance: its lateral distance to the stance sole, at
@@ -164,7 +165,9 @@ class WholeBodyQP:
         self.weights = weights or Weights()
         hx, hy = sole_half_sizes[0] - CORNER_MARGIN, sole_half_sizes[1] - CORNER_MARGIN
         self.corners = np.array([[hx, hy, 0.0], [-hx, hy, 0.0], [-hx, -hy, 0.0], [hx, -hy, 0.0]])
-        self.frames = {name: self.model.getFrameId(name) for name in ("r_sole", "l_sole", "PELVIS_S", "WAIST_R_S")}
+        self.frames = {
+            name: self.model.getFrameId(name) for name in ("r_sole", "l_sole", "PELVIS_S", "WAIST_R_S")
+        }
         self.solver = qp_solver()
         self.measured = Measured()
         self._q = self._v = None
@@ -193,7 +196,12 @@ class WholeBodyQP:
         pose = self.data.oMf[fid]
         J = pin.getFrameJacobian(self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED)
         drift = pin.getFrameClassicalAcceleration(self.model, self.data, fid, pin.LOCAL_WORLD_ALIGNED)
-        return np.array(pose.translation), np.array(pose.rotation), J, np.concatenate([drift.linear, drift.angular])
+        return (
+            np.array(pose.translation),
+            np.array(pose.rotation),
+            J,
+            np.concatenate([drift.linear, drift.angular]),
+        )
 
     # The QP ----------------------------------------------------------------------------------
 
@@ -217,19 +225,23 @@ class WholeBodyQP:
             rows.append((w.contact, J, -drift - kd * twist))
             for k, corner in enumerate(self.corners):
                 offset = R @ corner
-                Jc[3 * (4 * i + k): 3 * (4 * i + k + 1)] = J[:3] - skew(offset) @ J[3:]
+                Jc[3 * (4 * i + k) : 3 * (4 * i + k + 1)] = J[:3] - skew(offset) @ J[3:]
                 friction_frames.append(R)
         data = self.data
         mass = self.robot.mass
         Ag = np.asarray(data.Ag)
         dhg = np.concatenate([data.dhg.linear, data.dhg.angular])
         rows.append((w.com, Ag[:3] / mass, targets.com_acceleration - dhg[:3] / mass))
-        rows.append((w.angular_momentum, Ag[3:], -w.angular_momentum_gain * self.measured.angular_momentum - dhg[3:]))
+        rows.append(
+            (w.angular_momentum, Ag[3:], -w.angular_momentum_gain * self.measured.angular_momentum - dhg[3:])
+        )
         for name, (p_target, R_target) in targets.swing.items():
             p, R, J, drift = self.frame(name)
             kp, kd = w.swing_gains
             twist = J @ v
-            acc = np.concatenate([kp * (p_target - p) - kd * twist[:3], kp * rotation_error(R, R_target) - kd * twist[3:]])
+            acc = np.concatenate(
+                [kp * (p_target - p) - kd * twist[:3], kp * rotation_error(R, R_target) - kd * twist[3:]]
+            )
             rows.append((w.swing, J, acc - drift))
         for name, weight in (("PELVIS_S", w.pelvis), ("WAIST_R_S", w.torso)):
             _p, R, J, drift = self.frame(name)
@@ -275,7 +287,7 @@ class WholeBodyQP:
         if x is None:
             tau = np.clip(h[6:], -self.tau_max, self.tau_max)
             return QPResult(tau, np.zeros(nv), np.zeros((nc, 3)), np.zeros(3), elapsed, False)
-        a, f = x[:nv], x[nv: nv + 3 * nc]
+        a, f = x[:nv], x[nv : nv + 3 * nc]
         tau = np.clip(T[:, :-1] @ x[:-1] + h[6:], -self.tau_max, self.tau_max)
         com_acc = (Ag[:3] @ a + dhg[:3]) / mass
         return QPResult(tau, a, f.reshape(nc, 3), com_acc, elapsed, True)
@@ -323,5 +335,16 @@ class WholeBodyQP:
         return row, np.array([rhs])
 
 
-__all__ = ["CORNER_MARGIN", "FRICTION", "MIN_CORNER_FORCE", "SWING_CLEARANCE", "QPResult", "Targets", "Weights",
-           "WholeBodyQP", "rotation_error", "skew", "upright"]
+__all__ = [
+    "CORNER_MARGIN",
+    "FRICTION",
+    "MIN_CORNER_FORCE",
+    "SWING_CLEARANCE",
+    "QPResult",
+    "Targets",
+    "Weights",
+    "WholeBodyQP",
+    "rotation_error",
+    "skew",
+    "upright",
+]

@@ -1,0 +1,269 @@
+"""Push-limit study: the largest push recovered per direction and support, on the robot and on the point mass.
+
+For each support (one foot, two feet), direction (forward, backward, lateral,
+45 deg) and controller (vhip, the DCM peer), a bisection on the push speed
+[m/s] finds the largest push after which the robot comes to rest without
+falling, with sole slip < :data:`MAX_SLIP` and tilt < :data:`MAX_TILT`. The
+point-mass limit beside it is the same bisection on the exact pendulum, with
+the full sole polygon and the paper's stiffness bounds [0.1 g, 2 g].
+
+On one foot (the right one) "lateral" pushes to the right, away from the
+lifted foot; on two feet to the left (the support is symmetric).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Callable
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from ...control import DCMController, Stabilizer3D
+from ...exceptions import NoSolutionFound
+from ...model import DEFAULT_GRAVITY, integrate
+
+#: Direction name -> unit push direction (x forward, y left) for one foot and for two feet.
+DIRECTIONS = {
+    "one": {
+        "forward": (1.0, 0.0),
+        "backward": (-1.0, 0.0),
+        "lateral": (0.0, -1.0),
+        "45 deg": (math.sqrt(0.5), -math.sqrt(0.5)),
+    },
+    "two": {"forward": (1.0, 0.0), "lateral": (0.0, 1.0), "45 deg": (math.sqrt(0.5), math.sqrt(0.5))},
+}
+MAX_SLIP = 5e-3
+MAX_TILT = math.radians(2.0)
+PUSH_TIME = 0.3
+RECOVERY_TIME = 2.2
+UPPER = 1.2
+
+
+class Cell(NamedTuple):
+    """One cell of the table: largest push recovered [m/s] and the run at that push."""
+
+    support: str
+    direction: str
+    controller: str
+    limit: float
+    point_mass: float
+    metrics: dict[str, Any] | None
+
+
+def bisect(success: Callable[[float], bool], upper: float, iterations: int) -> float:
+    """Largest speed in [0, upper] for which ``success`` holds (assumed monotone), to upper / 2^iterations."""
+    lo, hi = 0.0, upper
+    if success(hi):
+        return hi
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        if success(mid):
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def recovered(m: dict[str, Any]) -> bool:
+    """The study's success test of a physics run."""
+    return (
+        (not m["fell"])
+        and m["came_to_rest"]
+        and m["sole_slip_max"] < MAX_SLIP
+        and m["sole_tilt_max"] < MAX_TILT
+    )
+
+
+def point_mass_recovers(
+    kind: str,
+    region: Any,
+    height: float,
+    velocity: tuple[float, float],
+    gravity: float = DEFAULT_GRAVITY,
+    duration: float = 4.0,
+) -> bool:
+    """Whether the point mass (exact pendulum, 10 ms cycles) comes to rest after the push."""
+    lo, hi = 0.1 * gravity, 2.0 * gravity
+    if kind == "vhip":
+        controller = Stabilizer3D(region, height, lo, hi, gravity=gravity, cop_gain="adaptive")
+    else:
+        controller = DCMController(region, height, lo, hi, gravity=gravity)
+    rest = region.position + np.array([0.0, 0.0, height])
+    c, v = rest.copy(), np.array([velocity[0], velocity[1], 0.0])
+    for _ in range(int(duration / 0.01)):
+        try:
+            controls = controller.compute(c, v)
+        except NoSolutionFound:
+            return False
+        c, v = integrate(c, v, controls.cop, controls.lambda_i, 0.01, gravity)
+        if c[2] - region.position[2] < 0.3:
+            return False
+    return bool(np.linalg.norm(c - rest) < 0.01 and np.linalg.norm(v) < 0.02)
+
+
+def robot_limit(
+    prepared: Any, controller: str, unit: tuple[float, float], torque_limit: float | None, iterations: int
+) -> tuple[float, dict[str, Any] | None]:
+    """Largest push [m/s] along ``unit`` the robot recovers from, and the metrics of that run."""
+    from .simulate import RunOptions, run
+
+    runs: dict[float, dict[str, Any]] = {}
+
+    def success(speed: float) -> bool:
+        options = RunOptions(
+            support=prepared.options.support,
+            controller=controller,
+            push_time=PUSH_TIME,
+            push=(speed * unit[0], speed * unit[1]),
+            duration=PUSH_TIME + RECOVERY_TIME,
+            torque_limit=torque_limit,
+        )
+        runs[speed] = run(options, progress=False, prepared=prepared).metrics
+        return recovered(runs[speed])
+
+    limit = bisect(success, UPPER, iterations)
+    return limit, runs.get(limit)
+
+
+def point_mass_limit(controller: str, region: Any, height: float, unit: tuple[float, float]) -> float:
+    """Largest push [m/s] along ``unit`` the point mass recovers from (to 3 / 2^8 m/s)."""
+    return bisect(
+        lambda s: point_mass_recovers(controller, region, height, (s * unit[0], s * unit[1])), 3.0, 8
+    )
+
+
+def study(
+    quick: bool = False,
+    torque_limit: float | None = None,
+    progress: bool | None = None,
+    supports: tuple[str, ...] = ("one", "two"),
+    controllers: tuple[str, ...] = ("vhip", "dcm"),
+    log: Callable[[str], None] = print,
+) -> list[Cell]:
+    """Run the bisections (``quick``: 4 iterations instead of 6); returns the table's cells."""
+    from .model import build_model
+    from .simulate import RunOptions, setup
+
+    iterations = 4 if quick else 6
+    physics = build_model(torque_limit)
+    cells = []
+    for support in supports:
+        prepared = setup(RunOptions(support=support), physics)
+        region = prepared.limits.point_mass_region
+        height = prepared.options.target_height
+        for direction, unit in DIRECTIONS[support].items():
+            for controller in controllers:
+                limit, metrics = robot_limit(prepared, controller, unit, torque_limit, iterations)
+                pm = point_mass_limit(controller, region, height, unit)
+                cell = Cell(support, direction, controller, limit, pm, metrics)
+                log(
+                    f"{support} foot, {direction:8s} {controller:4s}: robot {limit:.3f} m/s, "
+                    f"point mass {pm:.3f} m/s"
+                )
+                cells.append(cell)
+    return cells
+
+
+def table(cells: list[Cell]) -> str:
+    """Markdown table of the study."""
+    lines = [
+        "| support, direction | vhip (point mass) | DCM peer (point mass) "
+        "| vhip at its limit: peak torque, CoM vs plan |",
+        "| --- | --- | --- | --- |",
+    ]
+    keys = sorted({(c.support, c.direction) for c in cells}, key=lambda k: (k[0] != "one", k[1]))
+    for support, direction in keys:
+        row = {c.controller: c for c in cells if (c.support, c.direction) == (support, direction)}
+        text = [f"{support} foot{'' if support == 'one' else 's'}, {direction}"]
+        for name in ("vhip", "dcm"):
+            c = row.get(name)
+            text.append("–" if c is None else f"{c.limit:.2f} ({c.point_mass:.2f})")
+        v = row.get("vhip")
+        if v is not None and v.metrics:
+            text.append(
+                f"{v.metrics['peak_torque_ratio'] * 100:.0f}%, {v.metrics['com_deviation_max'] * 1e3:.0f} mm"
+            )
+        else:
+            text.append("–")
+        lines.append("| " + " | ".join(text) + " |")
+    return "\n".join(lines)
+
+
+def save(cells: list[Cell], folder: str) -> list[str]:
+    """Write ``push_limits.md`` and ``push_limits.json`` (and a figure with matplotlib) in ``folder``."""
+    os.makedirs(folder, exist_ok=True)
+    paths = [os.path.join(folder, "push_limits.md"), os.path.join(folder, "push_limits.json")]
+    with open(paths[0], "w", encoding="utf-8") as handle:
+        handle.write(table(cells) + "\n")
+    with open(paths[1], "w", encoding="utf-8") as handle:
+        json.dump([c._asdict() for c in cells], handle, indent=1)
+    try:
+        paths.append(figure(cells, os.path.join(folder, "push_limits.png")))
+    except ImportError:
+        pass
+    return paths
+
+
+def figure(cells: list[Cell], path: str) -> str:
+    """Bar chart of the limits (robot and point mass, per controller)."""
+    from ..._optional import require
+
+    require("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    labels = sorted({(c.support, c.direction) for c in cells}, key=lambda k: (k[0] != "one", k[1]))
+    x = np.arange(len(labels))
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for i, (name, colour) in enumerate((("vhip", "tab:blue"), ("dcm", "tab:orange"))):
+        robot = [
+            next((c.limit for c in cells if (c.support, c.direction) == k and c.controller == name), 0.0)
+            for k in labels
+        ]
+        mass = [
+            next((c.point_mass for c in cells if (c.support, c.direction) == k and c.controller == name), 0.0)
+            for k in labels
+        ]
+        ax.bar(x + (i - 0.5) * 0.38, mass, 0.36, color=colour, alpha=0.3, label=f"{name}, point mass")
+        ax.bar(x + (i - 0.5) * 0.38, robot, 0.36, color=colour, label=f"{name}, JVRC-1 in MuJoCo")
+    ax.set_xticks(x, [f"{s}: {d}" for s, d in labels], rotation=20)
+    ax.set_ylabel("largest push recovered [m/s]")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def run_study_command(args: Any, progress: bool | None) -> int:
+    """``vhip humanoid --study DIR [--quick] [--torque-limit NM]``."""
+    from ..render_video import offscreen_gl
+
+    offscreen_gl()
+    cells = study(
+        quick=getattr(args, "quick", False),
+        torque_limit=getattr(args, "torque_limit", None),
+        progress=progress,
+    )
+    print(table(cells))
+    for path in save(cells, args.study):
+        print(f"saved {path}")
+    return 0
+
+
+__all__ = [
+    "DIRECTIONS",
+    "Cell",
+    "bisect",
+    "point_mass_recovers",
+    "recovered",
+    "run_study_command",
+    "save",
+    "study",
+    "table",
+]
