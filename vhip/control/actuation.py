@@ -397,6 +397,7 @@ def actuation_limits(
     cop_margin: float = 0.0,
     tangential_ratio: float = 0.0,
     position: str | ArrayLike = "centre",
+    load_share: float | None = None,
 ) -> ActuationLimits:
     r"""Stiffness bounds from the legs, then the CoP region from the ankles at the resulting force bound.
 
@@ -413,6 +414,8 @@ def actuation_limits(
         cop_margin: Distance kept to the sole edges [m].
         tangential_ratio: Bound on tangential / normal force [-].
         position: Stationary CoP (see :func:`cop_region`, :func:`support_region`).
+        load_share: Fraction of the normal force bound each sole carries (default
+            ``1 / len(soles)``: soles side by side share a sagittal load evenly).
     """
     g = check.positive("gravity", gravity, unit="m s^-2")
     z_f = check.positive("target_height", target_height, unit="m")
@@ -423,10 +426,11 @@ def actuation_limits(
     else:
         lo, hi = float(lambda_min), float(lambda_max)
     force = normal_force_bound(mass, hi, max_height)
+    share = 1.0 / max(len(soles), 1) if load_share is None else check.positive("load_share", load_share)
     if len(soles) != len(ankles) or not soles:
         raise ProblemError("ankles", len(ankles), f"give one ankle per sole ({len(soles)} soles)")
     regions = [
-        cop_region(sole, ankle, force, tangential_ratio, cop_margin, "centre")
+        cop_region(sole, ankle, share * force, tangential_ratio, cop_margin, "centre")
         for sole, ankle in zip(soles, ankles, strict=True)
     ]
     single = len(regions) == 1 and isinstance(position, str) and position == "centre"
