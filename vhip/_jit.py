@@ -40,9 +40,11 @@ LOGGER = logging.getLogger("vhip")
 
 #: Modules holding compiled kernels; each registers warm-up calls with :func:`warmup`.
 KERNEL_MODULES = (
+    "vhip.model.pendulum",
     "vhip.model.frame",
     "vhip.problem.boundedness",
     "vhip.problem.polytope",
+    "vhip.problem.timing",
     "vhip.solvers.dedicated.kernel",
     "vhip.solvers.dedicated.cycle3d",
     "vhip.solvers.dedicated.batch",
@@ -168,6 +170,12 @@ def precompile(progress: Callable[[str, int, int], None] | None = None) -> float
     """
     start = time.perf_counter()
     with _lock:
+        marker = _marker()
+        if marker is not None and not marker.exists():
+            from numba import config
+
+            if not config.CACHE_DIR:
+                _purge_stale_cache()
         _state["compiling"] = True
         try:
             for name in KERNEL_MODULES:
@@ -179,7 +187,6 @@ def precompile(progress: Callable[[str, int, int], None] | None = None) -> float
                     progress(label, done, total)
         finally:
             _state["compiling"] = False
-        marker = _marker()
         if marker is not None:
             try:
                 marker.parent.mkdir(parents=True, exist_ok=True)
@@ -198,6 +205,23 @@ def ensure_compiled() -> None:
         if _state["compiled"] or _state["compiling"]:
             return
         _compile_once()
+
+
+def _purge_stale_cache() -> None:
+    """Remove vhip's compiled files from an in-tree cache when the kernel sources changed.
+
+    numba invalidates a cached function when its own file changes, not when a
+    kernel it calls (and inlines) does; the marker's key hashes every kernel
+    module, so a missing marker means the cached code may be stale.
+    """
+    here = Path(__file__).resolve().parent
+    if not os.access(here, os.W_OK):
+        return
+    for path in here.rglob("__pycache__/*.nb[ic]"):
+        try:
+            path.unlink()
+        except OSError:
+            pass
 
 
 def _compile_once() -> None:

@@ -73,8 +73,14 @@ def test_video_and_html_written(tmp_path):
     video, html, js, png = (tmp_path / n for n in ("push.mp4", "push.html", "m.json", "frame.png"))
     try:
         metrics = kinematic_run.run_humanoid_push(
-            duration=0.3, video=str(video), html=str(html), json_path=str(js), frame_png=str(png),
-            fps=10, width=160, height=120,
+            duration=0.3,
+            video=str(video),
+            html=str(html),
+            json_path=str(js),
+            frame_png=str(png),
+            fps=10,
+            width=160,
+            height=120,
         )
     except RenderError as exc:
         if "offscreen rendering failed" in str(exc):

@@ -131,7 +131,7 @@ def test_batch_open_loop_map_matches_the_stabilizer_verdict():
     speeds, heights = np.array([0.7, 1.0, 1.5, 1.8]), np.array([0.7, 0.8, 0.95])
     grid = np.array(compare.open_loop_map(0.35, speeds, heights))
     foot = vhip.Contact([0.35, 0.0, 0.0], half_sizes=(0.12, 0.06))
-    ctrl = Stabilizer3D(foot, 0.8, LMIN, LMAX, cop_gain=2.0)  # the map is the paper's k = 2
+    ctrl = Stabilizer3D(foot, 0.8, LMIN, LMAX, cop_gain=2.0, cop_margin=0.0)  # the map: the paper's k = 2
     for i, z in enumerate(heights):
         for j, v in enumerate(speeds):
             assert grid[i, j] == is_capturable(ctrl, [0, 0, z], [v, 0, 0])

@@ -40,6 +40,9 @@ Z_F = 0.8
 HEIGHT_RANGE = (0.7, 0.9)
 
 #: name -> factory(contact) of the compared controllers
+#: the comparison without robot limits (the paper's setting): no CoP margin, friction or height limits
+FREE = {"cop_margin": 0.0}
+
 METHODS: dict[str, Callable[[Contact], Controller]] = {
     "vhip 3D, adaptive k, z_f in [0.7, 0.9]": lambda c: Stabilizer3D(
         c, HEIGHT_RANGE, LAMBDA_MIN, LAMBDA_MAX, gravity=G, cop_gain="adaptive"

@@ -10,6 +10,7 @@ m (\ddot{\mathbf{c}} - \mathbf{g})`.
 
 from __future__ import annotations
 
+import math
 import warnings
 from typing import Any
 
@@ -220,6 +221,24 @@ class Controls:
     def e_x(self) -> tuple[float, float]:
         r"""Horizontal components of :math:`\mathbf{e}_x`."""
         return self._ex
+
+    @property
+    def height_range(self) -> tuple[float, float] | None:
+        r"""Lowest and highest CoM height :math:`\bar{z}` [m] along the plan (None: no plan)."""
+        if self._cycle is not None:
+            return None if self._at_rest else (self._cycle.height_min, self._cycle.height_max)
+        solution = self._solution
+        return None if solution is None else solution.height_range
+
+    @property
+    def friction_ratio(self) -> float:
+        """Tangential over normal part of the contact force: the friction coefficient these controls need."""
+        force = np.array(self.com_acceleration)
+        force[2] += self._gravity  # lambda (c - r)
+        n = self._contact.normal
+        normal = float(force @ n)
+        tangential = max(float(force @ force) - normal * normal, 0.0) ** 0.5
+        return tangential / normal if normal > 0.0 else math.inf
 
     @property
     def solve_time(self) -> float:

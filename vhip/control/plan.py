@@ -315,9 +315,10 @@ def plan_trajectory(
     marks = np.union1d(grid, switches[switches <= grid[-1]])
     gaps = np.diff(marks)
     pieces = [marks[:1]]
-    for a, gap in zip(marks[:-1], gaps, strict=True):
+    for a, b, gap in zip(marks[:-1], marks[1:], gaps, strict=True):
         count = max(1, math.ceil(gap / MAX_STEP - 1e-9))
-        pieces.append(a + gap * np.arange(1, count + 1) / count)
+        # interior nodes, then the mark itself (a + gap may round away from it)
+        pieces.append(np.append(a + gap * np.arange(1, count) / count, b))
     nodes_t = np.concatenate(pieces)
     com_at = np.empty((len(nodes_t), 3))
     comd_at = np.empty((len(nodes_t), 3))

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import Any
 
 from .. import _validation as check
 from ..exceptions import ProblemError
@@ -23,6 +22,49 @@ from .base import Controller, ControllerLimits
 
 DEFAULT_REST_TOLERANCE = 1e-6
 """Distance [m] and speed [m/s] below which the CoM is at rest at its target (stabilizers)."""
+
+DEFAULT_COP_MARGIN = 0.005
+"""Distance [m] the 3D stabilizer and the peers keep between the CoP and the polygon's edges by default."""
+
+
+def check_robot_limits(
+    limits: ProblemLimits,
+    contact: Contact,
+    friction: float | None,
+    min_height: float | None,
+    max_height: float | None,
+) -> tuple[float | None, float | None, float | None]:
+    """Validated friction coefficient and CoM height limits [m] (None: unconstrained).
+
+    At rest the contact force is vertical, so resting on a contact tilted by
+    :math:`\theta` needs :math:`\\mu \\geq \tan \theta`.
+
+    Raises:
+        ProblemError: A friction coefficient that is not > 0 and finite or too
+            small to rest on the contact, or height limits that exclude the
+            target height (naming the field and the bound).
+    """
+    if friction is not None:
+        friction = check.real("friction", friction, low=0.0, strict_low=True)
+        n = contact.normal
+        slope = math.hypot(n[0], n[1]) / n[2]
+        if friction < slope:
+            raise ProblemError(
+                "friction",
+                friction,
+                f"must be >= {slope:.3g}: resting on this contact, tilted by {math.degrees(math.atan(slope)):.1f} "
+                "deg, needs a vertical force within the friction cone",
+            )
+    z_lo, z_hi = limits.target_height_range
+    if max_height is not None:
+        max_height = check.real("max_height", max_height, unit="m")  # heights: z_bar, like target_height
+        if max_height < z_hi:
+            raise ProblemError("max_height", max_height, f"must be >= the target height {z_hi:g} m")
+    if min_height is not None:
+        min_height = check.real("min_height", min_height, low=0.0, unit="m")
+        if min_height > z_lo:
+            raise ProblemError("min_height", min_height, f"must be <= the target height {z_lo:g} m")
+    return friction, min_height, max_height
 
 
 def check_rest_height(limits: ProblemLimits) -> None:
@@ -61,12 +103,17 @@ class StabilizerBase(Controller):
         rest_tolerance: float = DEFAULT_REST_TOLERANCE,
         cop_margin: float = 0.0,
         mass: float | None = None,
-        **extra_limits: Any,
+        friction: float | None = None,
+        min_height: float | None = None,
+        max_height: float | None = None,
     ) -> None:
         if not isinstance(contact, Contact):
             raise ProblemError("contact", contact, "must be a vhip.Contact")
         limits = ProblemLimits(lambda_min, lambda_max, target_height, nb_steps, gravity)
         check_rest_height(limits)
+        friction, min_height, max_height = check_robot_limits(
+            limits, contact, friction, min_height, max_height
+        )
         margin = contact.check_margin(cop_margin)
         self.rest_tolerance = check.real("rest_tolerance", rest_tolerance, low=0.0, unit="m")
         if mass is not None:
@@ -84,8 +131,10 @@ class StabilizerBase(Controller):
             lambda_max=limits.lambda_max,
             target_height_range=limits.target_height_range,
             cop_margin=margin,
+            friction=friction,
+            min_height=min_height,
+            max_height=max_height,
             mass=mass,
-            **extra_limits,
         )
 
     @property
@@ -101,4 +150,10 @@ class StabilizerBase(Controller):
         return math.sqrt(self.gravity / height)
 
 
-__all__ = ["DEFAULT_REST_TOLERANCE", "StabilizerBase", "check_rest_height"]
+__all__ = [
+    "DEFAULT_COP_MARGIN",
+    "DEFAULT_REST_TOLERANCE",
+    "StabilizerBase",
+    "check_rest_height",
+    "check_robot_limits",
+]

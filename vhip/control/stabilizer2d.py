@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
+import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validation as check
@@ -24,6 +25,9 @@ from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.frame import height_above_surface, horizontal_axis, to_frame
 from ..problem.diagnosis import Context, diagnose
+from ..problem.solution import CaptureSolution
+from ..problem.status import STATUS_OF_CODE, Code, SolutionStatus
+from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
 from .controls import Controls
 from .stabilizer import DEFAULT_REST_TOLERANCE, StabilizerBase
 
@@ -46,6 +50,11 @@ class Stabilizer2D(StabilizerBase):
             the CoM is at rest above the contact point.
         planar_tolerance: Largest lateral speed [m/s] of a sagittal state (>= 0).
         mass: Mass [kg]; with it the controls give the contact force.
+        friction: Friction coefficient: with the CoP fixed at the contact
+            point, the initial force direction :math:`\mathbf{c} - \mathbf{r}_f`
+            is fixed too, so a state it cannot hold is rejected (``friction_limit``).
+        max_height, min_height: CoM height limits [m] along the plan, checked
+            on the exact plan (``height_limit``); None: no limit.
     """
 
     def __init__(
@@ -60,20 +69,32 @@ class Stabilizer2D(StabilizerBase):
         rest_tolerance: float = DEFAULT_REST_TOLERANCE,
         planar_tolerance: float = DEFAULT_PLANAR_TOLERANCE,
         mass: float | None = None,
+        friction: float | None = None,
+        max_height: float | None = None,
+        min_height: float | None = None,
     ) -> None:
         super().__init__(
-            contact,
-            target_height,
-            lambda_min,
-            lambda_max,
-            nb_steps,
-            gravity,
-            solver,
-            rest_tolerance,
-            0.0,
-            mass,
-        )
+            contact, target_height, lambda_min, lambda_max, nb_steps, gravity, solver, rest_tolerance, 0.0, mass,
+            friction=friction, max_height=max_height, min_height=min_height,
+        )  # fmt: skip
         self.planar_tolerance = check.real("planar_tolerance", planar_tolerance, low=0.0, unit="m/s")
+
+    def _limit_status(self, rel: np.ndarray, solution: CaptureSolution) -> SolutionStatus | None:
+        """``friction_limit`` or ``height_limit`` when a found plan breaks a robot limit, else None."""
+        lim = self.limits
+        if lim.friction is not None:
+            n = self.contact.normal
+            normal = float(rel @ n)
+            tangential = max(float(rel @ rel) - normal * normal, 0.0) ** 0.5
+            if tangential > lim.friction * normal:
+                return SolutionStatus.FRICTION_LIMIT
+        if lim.max_height is not None or lim.min_height is not None:
+            low, high = solution.height_range
+            if (lim.max_height is not None and high > lim.max_height + HEIGHT_TOLERANCE) or (
+                lim.min_height is not None and low < lim.min_height - HEIGHT_TOLERANCE
+            ):
+                return SolutionStatus.HEIGHT_LIMIT
+        return None
 
     def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         """Controls for the measured CoM position [m] and velocity [m/s].
@@ -128,9 +149,19 @@ class Stabilizer2D(StabilizerBase):
             )
         problem = self.problem_limits.problem(rz, vz, omega_i, omega_i)
         solution = self.backend.solve(problem)
-        if not solution.found:
-            z_lo, z_hi = self.target_height_range
-            raise NoSolutionFound(problem, solution, diagnose(problem, Context(height_range=z_lo < z_hi)))
+        status = solution.status if not solution.found else self._limit_status(c - o, solution)
+        if status is not None:
+            if solution.found:
+                message = STATUS_OF_CODE[
+                    Code.HEIGHT_LIMIT if status is SolutionStatus.HEIGHT_LIMIT else Code.FRICTION_LIMIT
+                ]
+                solution = CaptureSolution(problem, status, message[1], self.backend.name)
+            lim, (z_lo, z_hi) = self.limits, self.target_height_range
+            context = Context(
+                height_range=z_lo < z_hi, friction=lim.friction, min_height=lim.min_height,
+                max_height=lim.max_height,
+            )  # fmt: skip
+            raise NoSolutionFound(problem, solution, diagnose(problem, context, status))
         return Controls(
             cop=o,
             lambda_i=solution.lambda_i,

@@ -38,15 +38,16 @@ from ..model.frame import (
     is_at_rest,
     lift_onto_plane,
     omega_bounds,
+    strategy_omega_bounds,
     to_frame,
 )
 from ..problem.capture_problem import CaptureProblem
 from ..problem.diagnosis import Context, Diagnosis, diagnose
 from ..problem.solution import CaptureSolution
-from ..problem.status import FOUND_CODES, STATUS_OF_CODE, Code
-from ..solvers.dedicated.cycle3d import CycleResult, cycle_spec
+from ..problem.status import FOUND_CODES, STATUS_OF_CODE, Code, SolutionStatus
+from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE, CycleResult, cycle_spec
 from .controls import Controls
-from .stabilizer import DEFAULT_REST_TOLERANCE, StabilizerBase
+from .stabilizer import DEFAULT_COP_MARGIN, DEFAULT_REST_TOLERANCE, StabilizerBase
 
 ADAPTIVE_GAIN_RATIO = 0.7
 """Ratio r of the adaptive gain grid :math:`k_i = 1 + (k_{\\max} - 1) r^i`."""
@@ -89,13 +90,28 @@ class Stabilizer3D(StabilizerBase):
         warm_start: Start each solve from the previous cycle's solution (per
             thread; backends that cannot use it ignore it with one warning).
         max_cop_gain: :math:`k_{\max}` of the adaptive gain.
-        cop_margin: Distance [m] kept between the planned CoP and the polygon's edges.
+        cop_margin: Distance [m] kept between the planned CoP and the polygon's
+            edges (default 5 mm: a CoP planned exactly on the edge is the onset
+            of tipping on a real foot; 0 reproduces the paper).
+        friction: Friction coefficient :math:`\mu` of the contact (None: not
+            constrained). The initial contact force :math:`m \lambda_i
+            (\mathbf{c} - \mathbf{r})` of every cycle lies in the exact (circular)
+            friction cone: a constraint on :math:`\omega_i` like Eq. (43), so
+            the exact verdict and the adaptive gain account for it.
         mass: Mass [kg]; with it the controls give the contact force.
+        max_height: Highest CoM height :math:`\bar{z}` [m] above the contact
+            (measured like ``target_height``) anywhere along the plan (None: no
+            limit), e.g. the leg's reach. Checked on the exact plan
+            (:func:`vhip.problem.timing.plan_height_range`): a plan that breaks
+            it is rejected and the next CoP gain tried.
+        min_height: Lowest CoM height along the plan [m] (None: no limit).
 
     Raises:
-        ProblemError: A bad parameter (naming it), a contact point outside
-            the polygon shrunk by the margin, or a target height whose rest
-            stiffness g / z_f lies outside the stiffness bounds.
+        ProblemError: A bad parameter (naming it and the bound), a contact
+            point outside the polygon shrunk by the margin (or a margin that
+            empties it), a target height whose rest stiffness g / z_f lies
+            outside the stiffness bounds, or height limits that exclude the
+            target height.
     """
 
     def __init__(
@@ -111,21 +127,16 @@ class Stabilizer3D(StabilizerBase):
         rest_tolerance: float = DEFAULT_REST_TOLERANCE,
         warm_start: bool = False,
         max_cop_gain: float = 2.0,
-        cop_margin: float = 0.0,
+        cop_margin: float = DEFAULT_COP_MARGIN,
+        friction: float | None = None,
         mass: float | None = None,
+        max_height: float | None = None,
+        min_height: float | None = None,
     ) -> None:
         super().__init__(
-            contact,
-            target_height,
-            lambda_min,
-            lambda_max,
-            nb_steps,
-            gravity,
-            solver,
-            rest_tolerance,
-            cop_margin,
-            mass,
-        )
+            contact, target_height, lambda_min, lambda_max, nb_steps, gravity, solver, rest_tolerance,
+            cop_margin, mass, friction=friction, max_height=max_height, min_height=min_height,
+        )  # fmt: skip
         self.adaptive = isinstance(cop_gain, str) and cop_gain == "adaptive"
         if self.adaptive:
             self.cop_gain = _gain("max_cop_gain", max_cop_gain)
@@ -146,19 +157,17 @@ class Stabilizer3D(StabilizerBase):
         self._A_world.setflags(write=False)
         self._b.setflags(write=False)  # read-only, as in the compiled cycle's warm-up
         z_lo, z_hi = self.problem_limits.target_height_range
-        self._spec = cycle_spec(
-            contact.position,
-            contact.normal,
-            self.lambda_min,
-            self.lambda_max,
-            self.gravity,
-            z_lo,
-            z_hi,
-            self.rest_tolerance,
-            self.cop_gain,
-            ADAPTIVE_GAIN_RATIO,
-            nb_gains,
+        lim = self.limits
+        self._friction = math.inf if lim.friction is None else lim.friction
+        self._height_bounds = (
+            -math.inf if lim.min_height is None else lim.min_height,
+            math.inf if lim.max_height is None else lim.max_height,
         )
+        self._spec = cycle_spec(
+            contact.position, contact.normal, self.lambda_min, self.lambda_max, self.gravity, z_lo, z_hi,
+            self.rest_tolerance, self.cop_gain, ADAPTIVE_GAIN_RATIO, nb_gains, friction=self._friction,
+            min_height=self._height_bounds[0], max_height=self._height_bounds[1],
+        )  # fmt: skip
         self._grid = self.problem_limits.grid
         self._cycle = self.backend.cycle3d()
         if self.warm_start and not self.backend.supports_warm_start:
@@ -211,11 +220,8 @@ class Stabilizer3D(StabilizerBase):
                 "com", c.tolist(), f"CoM must be above the contact surface (z_bar = {cycle.init_zbar:.4g} m)"
             )
         problem = self._cycle_problem(cycle)
-        raise NoSolutionFound(
-            problem,
-            self._cycle_solution(problem, cycle, None, elapsed),
-            self._diagnose(problem, cycle.cop_gain),
-        )
+        solution = self._cycle_solution(problem, cycle, None, elapsed)
+        raise NoSolutionFound(problem, solution, self._diagnose(problem, cycle.cop_gain, solution.status))
 
     def _warm(self) -> NDArray[np.float64]:
         if self.warm_start:
@@ -232,9 +238,13 @@ class Stabilizer3D(StabilizerBase):
         """Forget the warm start of the previous cycle (this thread's)."""
         self._forget()
 
-    def _diagnose(self, problem: CaptureProblem, gain: float) -> Diagnosis:
+    def _diagnose(self, problem: CaptureProblem, gain: float, status: SolutionStatus) -> Diagnosis:
         z_lo, z_hi = self.target_height_range
-        return diagnose(problem, Context(cop_gain=gain, adaptive=self.adaptive, height_range=z_lo < z_hi))
+        context = Context(
+            cop_gain=gain, adaptive=self.adaptive, height_range=z_lo < z_hi, friction=self.limits.friction,
+            min_height=self.limits.min_height, max_height=self.limits.max_height,
+        )  # fmt: skip
+        return diagnose(problem, context, status)
 
     def _cycle_problem(self, cycle: CycleResult) -> CaptureProblem:
         """The capture problem a compiled cycle solved (built on demand)."""
@@ -338,15 +348,28 @@ class Stabilizer3D(StabilizerBase):
         warm = self._warm() if self.backend.supports_warm_start and self.warm_start else None
         if warm is not None and warm.size == 0:
             warm = None
+        z_min, z_max = self._height_bounds
+        rejected = None
         for gain in self._gains:
-            w_min, w_max = omega_bounds(self._A_world, self._b, ex0, ex1, cx, cy, cvx, cvy, gain, cap)
+            w_min, w_max = strategy_omega_bounds(
+                self._A_world, self._b, n[0], n[1], n[2], ex0, ex1, rx, ry, rz, cx, cy, cvx, cvy, zbar, gain,
+                self._friction, cap,
+            )  # fmt: skip
             problem = self.problem_limits.problem(zbar, zbar_d, w_min, w_max)
             solution = self.backend.solve(problem, warm)
-            if solution.found:
-                break
-        if not solution.found:
+            if not solution.found:
+                continue
+            low, high = solution.height_range
+            if high > z_max + HEIGHT_TOLERANCE or low < z_min - HEIGHT_TOLERANCE:
+                rejected = solution
+                continue
+            break
+        else:
             self._forget()
-            raise NoSolutionFound(problem, solution, self._diagnose(problem, gain))
+            if rejected is not None:
+                status, message = STATUS_OF_CODE[Code.HEIGHT_LIMIT]
+                solution = CaptureSolution(problem, status, message, self.backend.name)
+            raise NoSolutionFound(problem, solution, self._diagnose(problem, gain, solution.status))
         if self.warm_start:
             self._local.previous = solution.phi
         omega = solution.omega_i

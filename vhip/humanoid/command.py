@@ -26,30 +26,64 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--html", metavar="FILE", help="write a self-contained interactive HTML player")
     parser.add_argument("--json", metavar="FILE", help="save the metrics as JSON")
     parser.add_argument("--frame-png", metavar="FILE", help="save one video frame as PNG")
-    parser.add_argument("--duration", type=float, default=None,
-                        help=f"simulated time [s] (default {DURATION:g}; with --physics, see below)")
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        help=f"simulated time [s] (default {DURATION:g}; with --physics, see below)",
+    )
     parser.add_argument("--fps", type=float, default=30.0, help="video frame rate [Hz]")
     parser.add_argument("--width", type=int, default=960, help="video width [px]")
     parser.add_argument("--height", type=int, default=720, help="video height [px]")
     parser.add_argument("--substeps", type=int, default=IK_SUBSTEPS, help="IK steps per 30 ms control cycle")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     physics = parser.add_argument_group("real dynamics (MuJoCo)")
-    physics.add_argument("--physics", action="store_true",
-                         help="simulate JVRC-1 in MuJoCo under a whole-body inverse-dynamics controller")
-    physics.add_argument("--support", default="one", metavar="{one,two}",
-                         help="stand on the right foot (left lifted) or on both feet (default one)")
-    physics.add_argument("--push", nargs=2, type=float, default=None, metavar=("VX", "VY"),
-                         help="horizontal velocity impulse on the pelvis [m/s], world frame")
-    physics.add_argument("--push-time", type=float, default=None, metavar="T",
-                         help="time of the push [s] (default 1.0)")
-    physics.add_argument("--torque-limit", type=float, default=None, metavar="NM",
-                         help="joint torque limit [N m] (default: the URDF's effort limits)")
-    physics.add_argument("--controller", default="vhip", metavar="{vhip,dcm}",
-                         help="balance controller: vhip Stabilizer3D or the DCM / VRP peer (default vhip)")
-    physics.add_argument("--scenario", default="flat", metavar="{flat,tilted}",
-                         help="flat floor, or the paper's tilted foothold with its 1.4 m/s CoM velocity")
-    physics.add_argument("--study", metavar="DIR",
-                         help="bisect the largest push recovered per direction and support, results in DIR")
+    physics.add_argument(
+        "--physics",
+        action="store_true",
+        help="simulate JVRC-1 in MuJoCo under a whole-body inverse-dynamics controller",
+    )
+    physics.add_argument(
+        "--support",
+        default="one",
+        metavar="{one,two}",
+        help="stand on the right foot (left lifted) or on both feet (default one)",
+    )
+    physics.add_argument(
+        "--push",
+        nargs=2,
+        type=float,
+        default=None,
+        metavar=("VX", "VY"),
+        help="horizontal velocity impulse on the pelvis [m/s], world frame",
+    )
+    physics.add_argument(
+        "--push-time", type=float, default=None, metavar="T", help="time of the push [s] (default 1.0)"
+    )
+    physics.add_argument(
+        "--torque-limit",
+        type=float,
+        default=None,
+        metavar="NM",
+        help="joint torque limit [N m] (default: the URDF's effort limits)",
+    )
+    physics.add_argument(
+        "--controller",
+        default="vhip",
+        metavar="{vhip,dcm}",
+        help="balance controller: vhip Stabilizer3D or the DCM / VRP peer (default vhip)",
+    )
+    physics.add_argument(
+        "--scenario",
+        default="flat",
+        metavar="{flat,tilted}",
+        help="flat floor, or the paper's tilted foothold with its 1.4 m/s CoM velocity",
+    )
+    physics.add_argument(
+        "--study",
+        metavar="DIR",
+        help="bisect the largest push recovered per direction and support, results in DIR",
+    )
     physics.add_argument("--quick", action="store_true", help="with --study: coarse bisection")
 
 

@@ -143,7 +143,13 @@ def track(
             time_to_rest = (cycle + 1) * control_period
     cops[-1], lambdas[-1] = cops[-2], lambdas[-2]
     trajectory = HumanoidTrajectory(
-        t=ts, q=qs, com_ref=com_ref, com=com_act, cop=cops, lambda_=lambdas, contact=contact,
+        t=ts,
+        q=qs,
+        com_ref=com_ref,
+        com=com_act,
+        cop=cops,
+        lambda_=lambdas,
+        contact=contact,
         target_height=scenario.target_height,
     )
     metrics: dict[str, Any] = {

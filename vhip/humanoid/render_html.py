@@ -140,10 +140,19 @@ def export_html(
         )
     target = 0.5 * (trajectory.com_ref[0] + contact.position) * [1, 1, 0] + [0, 0, 0.62]
     return write_player(
-        robot, path, trajectory.t[indices], trajectory.q[indices], trajectory.com[indices],
-        trajectory.com_ref[indices], trajectory.cop[indices], contact.world_vertices + 0.002 * contact.normal,
-        fps, "JVRC-1 push recovery: vhip Stabilizer3D (point mass: CoP + stiffness) tracked by whole-body IK",
-        caption, foothold=contact, target=target,
+        robot,
+        path,
+        trajectory.t[indices],
+        trajectory.q[indices],
+        trajectory.com[indices],
+        trajectory.com_ref[indices],
+        trajectory.cop[indices],
+        contact.world_vertices + 0.002 * contact.normal,
+        fps,
+        "JVRC-1 push recovery: vhip Stabilizer3D (point mass: CoP + stiffness) tracked by whole-body IK",
+        caption,
+        foothold=contact,
+        target=target,
     )
 
 

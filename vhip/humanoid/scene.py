@@ -56,8 +56,12 @@ def visual_meshes(robot: Robot) -> list[VisualMesh]:
         tris = np.array([[t[0], t[1], t[2]] for t in (geom.tri_indices(i) for i in range(geom.num_tris))])
         out.append(
             VisualMesh(
-                obj.name, verts, tris.astype(np.int64), np.array(obj.meshColor, dtype=float),
-                int(obj.parentJoint), obj.placement,
+                obj.name,
+                verts,
+                tris.astype(np.int64),
+                np.array(obj.meshColor, dtype=float),
+                int(obj.parentJoint),
+                obj.placement,
             )
         )
     return out
@@ -86,8 +90,20 @@ def box_mesh(
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
     verts = center + (corners * half) @ rotation.T
     faces = np.array(
-        [[0, 2, 3], [0, 3, 1], [4, 5, 7], [4, 7, 6], [0, 1, 5], [0, 5, 4],
-         [2, 6, 7], [2, 7, 3], [0, 4, 6], [0, 6, 2], [1, 3, 7], [1, 7, 5]]
+        [
+            [0, 2, 3],
+            [0, 3, 1],
+            [4, 5, 7],
+            [4, 7, 6],
+            [0, 1, 5],
+            [0, 5, 4],
+            [2, 6, 7],
+            [2, 7, 3],
+            [0, 4, 6],
+            [0, 6, 2],
+            [1, 3, 7],
+            [1, 7, 5],
+        ]
     )
     return verts, faces
 

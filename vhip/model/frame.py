@@ -13,6 +13,8 @@ Compiled (numba) functions, callable from Python and from other kernels:
 * :func:`lift_onto_plane`: the vertical offset that puts a horizontal CoP
   offset on the (tilted) contact plane;
 * :func:`omega_bounds`: the bounds on :math:`\omega_i` of Eq. (43);
+* :func:`friction_omega_bounds`: those that keep the initial contact force in
+  the friction cone;
 * :func:`is_at_rest`: the rest test of the stabilizers.
 
 Positions are relative to the contact point :math:`\mathbf{r}_f` (the
@@ -148,6 +150,116 @@ def omega_bounds(
 
 
 @jit
+def friction_omega_bounds(
+    ax: float,
+    ay: float,
+    az: float,
+    bx: float,
+    by: float,
+    bz: float,
+    nx: float,
+    ny: float,
+    nz: float,
+    normal: float,
+    friction: float,
+    w_min: float,
+    w_max: float,
+    cap: float,
+) -> tuple[float, float]:
+    r"""Tighten the :math:`\omega_i` range so that the initial contact force lies in the friction cone.
+
+    The force :math:`m \lambda (\mathbf{c} - \mathbf{r})` is along :math:`\mathbf{c} - \mathbf{r}
+    = \mathbf{a} + \mathbf{b} / \omega_i`, affine in :math:`1 / \omega_i` since the CoP of the
+    strategy (48) is :math:`k (\bar{\mathbf{c}}_i + \dot{\bar{\mathbf{c}}}_i / \omega_i)` lifted
+    onto the plane. Its normal part :math:`\mathbf{n} \cdot (\mathbf{c} - \mathbf{r}) = n_z
+    \bar{z}_i` does not depend on the CoP (on the plane). The exact (circular) cone
+    :math:`\|T(\mathbf{a}) + w T(\mathbf{b})\| \leq \mu n_z \bar{z}_i`, with :math:`T` the
+    tangential projection and :math:`w = 1 / \omega_i`, is a quadratic inequality in
+    :math:`w`: an interval :math:`[w_1, w_2]`, i.e. :math:`\omega_i \in [1 / w_2, 1 / w_1]`.
+
+    Args:
+        ax, ay, az: :math:`\mathbf{a} = \mathbf{c}_i - \mathbf{r}_f - k\, \mathrm{lift}(\bar{\mathbf{c}})`.
+        bx, by, bz: :math:`\mathbf{b} = -k\, \mathrm{lift}(\dot{\bar{\mathbf{c}}}_i)` [m/s].
+        nx, ny, nz: Unit contact normal.
+        normal: :math:`\mathbf{n} \cdot (\mathbf{c}_i - \mathbf{r}_f)` [m] (> 0).
+        friction: Friction coefficient :math:`\mu > 0` (``inf``: no constraint).
+        w_min, w_max: Range to tighten [s^-1].
+        cap: :math:`\sqrt{\lambda_{\max}}` [s^-1] (empty ranges: :data:`EMPTY_OMEGA_FACTOR`).
+    """
+    if not friction < math.inf:
+        return w_min, w_max
+    ta = ax * nx + ay * ny + az * nz
+    tb = bx * nx + by * ny + bz * nz
+    ax, ay, az = ax - ta * nx, ay - ta * ny, az - ta * nz  # tangential parts
+    bx, by, bz = bx - tb * nx, by - tb * ny, bz - tb * nz
+    aa = ax * ax + ay * ay + az * az
+    ab = ax * bx + ay * by + az * bz
+    bb = bx * bx + by * by + bz * bz
+    slack = aa - (friction * normal) ** 2
+    if bb <= 1e-300:
+        return (w_min, w_max) if slack <= 0.0 else (max(w_min, EMPTY_OMEGA_FACTOR * cap), w_max)
+    disc = ab * ab - bb * slack
+    if disc < 0.0:
+        return max(w_min, EMPTY_OMEGA_FACTOR * cap), w_max
+    root = math.sqrt(disc)
+    w_lo = (-ab - root) / bb
+    w_hi = (-ab + root) / bb
+    if not w_hi > 0.0:
+        return max(w_min, EMPTY_OMEGA_FACTOR * cap), w_max
+    w_min = max(w_min, 1.0 / w_hi)
+    if w_lo > 0.0:
+        w_max = min(w_max, 1.0 / w_lo)
+    return w_min, w_max
+
+
+@jit
+def strategy_omega_bounds(
+    A: np.ndarray,
+    b: np.ndarray,
+    nx: float,
+    ny: float,
+    nz: float,
+    ex0: float,
+    ex1: float,
+    rx: float,
+    ry: float,
+    rz: float,
+    cx: float,
+    cy: float,
+    vx: float,
+    vy: float,
+    zbar: float,
+    gain: float,
+    friction: float,
+    cap: float,
+) -> tuple[float, float]:
+    r"""The :math:`\omega_i` range of the CoP strategy of gain k: Eq. (43), then the friction cone.
+
+    Args:
+        A, b: Polygon rows (world-horizontal) and right-hand sides [m] (:func:`omega_bounds`).
+        nx, ny, nz: Unit contact normal.
+        ex0, ex1: :math:`\mathbf{e}_x`.
+        rx, ry, rz: CoM relative to the contact point [m] (world frame).
+        cx, cy: :math:`\bar{\mathbf{c}}_i` in the frame [m].
+        vx, vy: :math:`\dot{\bar{\mathbf{c}}}_i` in the frame [m/s].
+        zbar: :math:`\bar{z}_i` [m].
+        gain: CoP gain k.
+        friction: Friction coefficient (``inf``: none).
+        cap: :math:`\sqrt{\lambda_{\max}}` [s^-1].
+    """
+    w_min, w_max = omega_bounds(A, b, ex0, ex1, cx, cy, vx, vy, gain, cap)
+    if not friction < math.inf:
+        return w_min, w_max
+    hx, hy = from_frame(ex0, ex1, gain * cx, gain * cy)  # k lift(cbar): the part of the CoP without 1 / omega
+    ux, uy = from_frame(ex0, ex1, gain * vx, gain * vy)  # k lift(cbar_dot): the part along 1 / omega
+    hz = lift_onto_plane(hx, hy, nx, ny, nz)
+    uz = lift_onto_plane(ux, uy, nx, ny, nz)
+    return friction_omega_bounds(
+        rx - hx, ry - hy, rz - hz, -ux, -uy, -uz, nx, ny, nz, nz * zbar, friction, w_min, w_max, cap
+    )
+
+
+@jit
 def is_at_rest(
     rx: float, ry: float, rz: float, vx: float, vy: float, vz: float, z_low: float, z_high: float, tol: float
 ) -> bool:
@@ -176,17 +288,22 @@ def _warmup() -> None:
     from_frame(1.0, 0.0, 0.1, 0.2)
     lift_onto_plane(0.1, 0.0, 0.0, 0.0, 1.0)
     omega_bounds(A, b, 1.0, 0.0, -0.3, 0.0, 1.0, 0.0, 2.0, 4.4)
+    strategy_omega_bounds(
+        A, b, 0.0, 0.0, 1.0, 1.0, 0.0, -0.3, 0.0, 0.8, -0.3, 0.0, 1.0, 0.0, 0.8, 2.0, 0.7, 4.4
+    )
     is_at_rest(0.0, 0.0, 0.8, 0.0, 0.0, 0.0, 0.8, 0.8, 1e-6)
 
 
 __all__ = [
     "EMPTY_OMEGA_FACTOR",
+    "friction_omega_bounds",
     "from_frame",
     "height_above_surface",
     "horizontal_axis",
     "is_at_rest",
     "lift_onto_plane",
     "omega_bounds",
+    "strategy_omega_bounds",
     "tighten_omega_range",
     "to_frame",
 ]

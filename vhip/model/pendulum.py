@@ -34,6 +34,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _validation as check
+from .._jit import jit, warmup
 from ..exceptions import StateError
 from .constants import DEFAULT_GRAVITY
 
@@ -54,8 +55,16 @@ def com_acceleration(
     return acc
 
 
-def _step_coefficients(lambda_: float, t: float) -> tuple[float, float]:
-    """Return C(t) = (cosh(w t) - 1) / lambda and S(t) = sinh(w t) / w."""
+@jit
+def step_coefficients(lambda_: float, t: float) -> tuple[float, float]:
+    r"""Closed-form coefficients :math:`C(t) = (\cosh \omega t - 1) / \lambda` [s^2], :math:`S(t)` [s].
+
+    :math:`S(t) = \sinh(\omega t) / \omega`; :math:`\omega = \sqrt{\lambda}`.
+
+    Args:
+        lambda_: Constant stiffness :math:`\lambda \geq 0` [s^-2] (0: ballistic).
+        t: Duration [s].
+    """
     x = lambda_ * t * t
     if x < 1e-4:
         # Taylor series to O(x^4): relative error below 1e-18
@@ -64,6 +73,20 @@ def _step_coefficients(lambda_: float, t: float) -> tuple[float, float]:
         return c, s
     w = math.sqrt(lambda_)
     return (math.cosh(w * t) - 1.0) / lambda_, math.sinh(w * t) / w
+
+
+@jit
+def vertical_step(z: float, zd: float, lambda_: float, gravity: float, t: float) -> tuple[float, float]:
+    r"""Exact motion :math:`\ddot{\bar{z}} = \lambda \bar{z} - g` over ``t`` [s] from (z [m], zd [m/s]).
+
+    The projection of Eq. (1) on the contact normal (divided by :math:`n_z`): the
+    height :math:`\bar{z}` above the contact surface (Eq. 7) moves like a 1-D
+    pendulum whatever the CoP on the surface.
+    """
+    c, s = step_coefficients(lambda_, t)
+    return z + lambda_ * c * z + s * zd - c * gravity, lambda_ * s * z + (
+        1.0 + lambda_ * c
+    ) * zd - s * gravity
 
 
 def integrate_unchecked(
@@ -75,7 +98,7 @@ def integrate_unchecked(
     gravity: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """:func:`integrate` on inputs the caller has already validated (float64 3-vectors, floats)."""
-    c, s = _step_coefficients(lambda_, duration)
+    c, s = step_coefficients(lambda_, duration)
     offset = com - cop
     new_com = com + lambda_ * c * offset + s * comd
     new_comd = lambda_ * s * offset + (1.0 + lambda_ * c) * comd
@@ -157,4 +180,19 @@ class InvertedPendulum:
         return InvertedPendulum(self.com.copy(), self.comd.copy(), self.gravity)
 
 
-__all__ = ["DEFAULT_GRAVITY", "InvertedPendulum", "com_acceleration", "integrate", "integrate_unchecked"]
+__all__ = [
+    "DEFAULT_GRAVITY",
+    "InvertedPendulum",
+    "com_acceleration",
+    "integrate",
+    "integrate_unchecked",
+    "step_coefficients",
+    "vertical_step",
+]
+
+
+@warmup("pendulum")
+def _warmup() -> None:
+    step_coefficients(10.0, 0.03)
+    step_coefficients(0.0, 0.03)
+    vertical_step(0.8, 0.1, 12.0, 9.81, 0.03)

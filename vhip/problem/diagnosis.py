@@ -27,11 +27,16 @@ class Context(NamedTuple):
         cop_gain: CoP gain k of the last problem tried (None without a CoP strategy, e.g. 2D).
         adaptive: Whether the adaptive gain already tried smaller gains.
         height_range: Whether the target height is already a range.
+        friction: The friction coefficient the plans respect (None: none).
+        min_height, max_height: The CoM height limits [m] of the plans (None: none).
     """
 
     cop_gain: float | None = None
     adaptive: bool = False
     height_range: bool = False
+    friction: float | None = None
+    min_height: float | None = None
+    max_height: float | None = None
 
 
 class Diagnosis(NamedTuple):
@@ -55,14 +60,22 @@ class Diagnosis(NamedTuple):
         return f"{self.reason}. What would help: " + "; ".join(self.hints) + "."
 
 
-def diagnose(problem: CaptureProblem, context: Context | None = None) -> Diagnosis:
+def diagnose(
+    problem: CaptureProblem, context: Context | None = None, status: SolutionStatus | None = None
+) -> Diagnosis:
     """Explain the outcome of a capture problem (meant for infeasible ones).
 
     Args:
         problem: The problem.
         context: What the controller knows (default: nothing).
+        status: The controller's status when it is not the problem's own
+            (``height_limit``, ``friction_limit``).
     """
     context = Context() if context is None else context
+    if status is SolutionStatus.HEIGHT_LIMIT:
+        return _height(problem, context)
+    if status is SolutionStatus.FRICTION_LIMIT:
+        return _friction(context)
     lo, hi = problem.row_bounds()
     code = linear_status(lo, hi)
     if code == Code.TARGET_HEIGHT_UNREACHABLE:
@@ -79,6 +92,26 @@ def diagnose(problem: CaptureProblem, context: Context | None = None) -> Diagnos
     if code in (Code.NEEDS_MORE_STIFFNESS, Code.NEEDS_LESS_STIFFNESS):
         return _boundedness(problem, code, phi_min, phi_max, context)
     return Diagnosis(SolutionStatus.OPTIMAL, "the problem is feasible", ())
+
+
+def _height(problem: CaptureProblem, context: Context) -> Diagnosis:
+    z_lo = "-" if context.min_height is None else f"{context.min_height:.3g}"
+    z_hi = "-" if context.max_height is None else f"{context.max_height:.3g}"
+    reason = (
+        f"every plan found takes the CoM out of the height limits [{z_lo}, {z_hi}] m (z_bar = "
+        f"{problem.init_zbar:.3f} m, rate {problem.init_zbar_deriv:+.3f} m/s)"
+    )
+    hints = [*_common_hints(context), "a wider height range", "a larger lambda_max", "a step"]
+    return Diagnosis(SolutionStatus.HEIGHT_LIMIT, reason, tuple(hints))
+
+
+def _friction(context: Context) -> Diagnosis:
+    reason = (
+        f"no CoP of the strategy keeps the initial contact force within the friction cone (mu = "
+        f"{context.friction:.3g}): the force would need more tangential than mu times its normal part"
+    )
+    hints = [*_common_hints(context)[:1], "a flatter foothold or more friction", "a step"]
+    return Diagnosis(SolutionStatus.FRICTION_LIMIT, reason, tuple(hints))
 
 
 def _common_hints(context: Context) -> list[str]:

@@ -29,6 +29,7 @@ from .. import _validation as check
 from ..exceptions import PlanError, ProblemError
 from .boundedness import lambdas_from_phi, stiffness_variation_cost
 from .status import SolutionStatus
+from .timing import plan_height_range, switch_times_into
 
 if TYPE_CHECKING:
     from .capture_problem import CaptureProblem
@@ -183,15 +184,20 @@ class CaptureSolution:
         """
         if self._switch_times is None:
             s, phi, lambdas = self._require()
-            n = len(lambdas)
-            times = np.zeros(n)
-            for k in range(1, n):
-                j = n - k  # segment [s_j, s_{j+1}] ends at s_j
-                root = np.sqrt(lambdas[j])
-                ratio = (np.sqrt(phi[j + 1]) + root * s[j + 1]) / (np.sqrt(phi[j]) + root * s[j])
-                times[k] = times[k - 1] + np.log(ratio) / root
+            times = np.empty(len(lambdas))
+            switch_times_into(phi, lambdas, np.ascontiguousarray(s), times)
+            times.setflags(write=False)
             self._switch_times = times
         return self._switch_times
+
+    @property
+    def height_range(self) -> tuple[float, float]:
+        r"""Lowest and highest CoM height :math:`\bar{z}` [m] above the contact surface along the plan."""
+        s, phi, lambdas = self._require()
+        p = self.problem
+        return plan_height_range(
+            phi, lambdas, np.ascontiguousarray(s), p.init_zbar, p.init_zbar_deriv, p.gravity
+        )
 
     def _segment_of_s(self, s_val: NDArray[np.float64]) -> NDArray[np.int64]:
         s, _, lambdas = self._require()

@@ -26,6 +26,10 @@ class SolutionStatus(str, enum.Enum):
     """Infeasible: no stiffness profile links the target height to the omega range."""
     BOUNDEDNESS_INFEASIBLE = "boundedness_infeasible"
     """Infeasible: no point of the linear polytope satisfies the boundedness equality (44)."""
+    HEIGHT_LIMIT = "height_limit"
+    """Infeasible for a stabilizer: every plan found takes the CoM beyond its height limits."""
+    FRICTION_LIMIT = "friction_limit"
+    """Infeasible for a stabilizer: no CoP of the strategy keeps the initial force in the friction cone."""
     INVALID_INPUT = "invalid_input"
     """Not solved: the problem data are ill-posed (batch rows; single problems raise ProblemError)."""
     ITERATION_LIMIT = "iteration_limit"
@@ -51,6 +55,7 @@ _INFEASIBLE = frozenset(
         SolutionStatus.TARGET_HEIGHT_UNREACHABLE,
         SolutionStatus.LINEAR_INFEASIBLE,
         SolutionStatus.BOUNDEDNESS_INFEASIBLE,
+        SolutionStatus.FRICTION_LIMIT,
     )
 )
 
@@ -70,6 +75,8 @@ class Code(enum.IntEnum):
     FAILURE = 7
     ITERATION_LIMIT = 8
     INVALID_INPUT = 9
+    HEIGHT_LIMIT = 10
+    FRICTION_LIMIT = 11
     FEASIBLE_VERDICT = -1
     """The exact verdict found the problem feasible (not a final status)."""
     AT_REST = 20
@@ -111,6 +118,14 @@ STATUS_OF_CODE: dict[int, tuple[SolutionStatus, str]] = {
     ),
     Code.FAILURE: (SolutionStatus.SOLVER_FAILURE, "active-set Newton iterations failed"),
     Code.INVALID_INPUT: (SolutionStatus.INVALID_INPUT, "ill-posed problem data"),
+    Code.HEIGHT_LIMIT: (
+        SolutionStatus.HEIGHT_LIMIT,
+        "every plan found takes the CoM above max_height or below min_height",
+    ),
+    Code.FRICTION_LIMIT: (
+        SolutionStatus.FRICTION_LIMIT,
+        "no CoP of the strategy keeps the initial contact force within the friction cone",
+    ),
     Code.ITERATION_LIMIT: (
         SolutionStatus.ITERATION_LIMIT,
         "iteration cap reached before a point satisfying every constraint",

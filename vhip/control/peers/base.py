@@ -16,7 +16,7 @@ from ...model.frame import height_above_surface, horizontal_axis, lift_onto_plan
 from ...problem.capture_problem import ProblemLimits
 from ..base import Controller, ControllerLimits
 from ..controls import Controls
-from ..stabilizer import check_rest_height
+from ..stabilizer import DEFAULT_COP_MARGIN, check_rest_height
 
 HEIGHT_GAINS = (40.0, 12.0)
 """PD gains (stiffness [s^-2], damping [s^-1]) of the peers' height loops."""
@@ -39,7 +39,7 @@ class PeerController(Controller):
         lambda_min: Minimum stiffness [s^-2].
         lambda_max: Maximum stiffness [s^-2].
         gravity: Gravity [m s^-2].
-        cop_margin: Distance [m] kept between the CoP and the polygon's edges.
+        cop_margin: Distance [m] kept between the CoP and the polygon's edges (default 5 mm).
         mass: Mass [kg] for the contact force (None: no force).
     """
 
@@ -50,7 +50,7 @@ class PeerController(Controller):
         lambda_min: float,
         lambda_max: float,
         gravity: float = DEFAULT_GRAVITY,
-        cop_margin: float = 0.0,
+        cop_margin: float = DEFAULT_COP_MARGIN,
         mass: float | None = None,
     ) -> None:
         if not isinstance(contact, Contact):

@@ -16,6 +16,7 @@ from ... import _validation as check
 from ...model.constants import DEFAULT_GRAVITY
 from ...model.contact import Contact
 from ..controls import Controls
+from ..stabilizer import DEFAULT_COP_MARGIN
 from .base import HEIGHT_GAINS, PeerController
 
 
@@ -43,7 +44,7 @@ class CapturePointController(PeerController):
         gravity: float = DEFAULT_GRAVITY,
         gain: float = 2.0,
         height_gains: tuple[float, float] = HEIGHT_GAINS,
-        cop_margin: float = 0.0,
+        cop_margin: float = DEFAULT_COP_MARGIN,
         mass: float | None = None,
     ) -> None:
         super().__init__(contact, target_height, lambda_min, lambda_max, gravity, cop_margin, mass)

@@ -17,6 +17,7 @@ from ... import _validation as check
 from ...model.constants import DEFAULT_GRAVITY
 from ...model.contact import Contact
 from ..controls import Controls
+from ..stabilizer import DEFAULT_COP_MARGIN
 from .base import PeerController, clamp
 
 MAX_GAIN = 1000.0
@@ -46,7 +47,7 @@ class DCMController(PeerController):
         lambda_max: float,
         gravity: float = DEFAULT_GRAVITY,
         gain: float = 3.0,
-        cop_margin: float = 0.0,
+        cop_margin: float = DEFAULT_COP_MARGIN,
         mass: float | None = None,
     ) -> None:
         super().__init__(contact, target_height, lambda_min, lambda_max, gravity, cop_margin, mass)
