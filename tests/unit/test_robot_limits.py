@@ -75,7 +75,7 @@ def test_friction_is_kept_by_every_control():
     sc = push_recovery()
     lmin, lmax = sc.lambda_bounds
     free = Stabilizer3D(sc.contact, 0.8, lmin, lmax, cop_gain=2.0, cop_margin=0.0)
-    rest = free.compute(sc.contact.position + [0.0, 0.0, 0.8], np.zeros(3))
+    rest = free.compute(sc.contact.position + np.array([0.0, 0.0, 0.8]), np.zeros(3))
     assert rest.at_rest and rest.friction_ratio == pytest.approx(
         0.447, abs=1e-3
     )  # standing needs tan(24 deg)

@@ -52,8 +52,8 @@ def check_robot_limits(
             raise ProblemError(
                 "friction",
                 friction,
-                f"must be >= {slope:.3g}: resting on this contact, tilted by {math.degrees(math.atan(slope)):.1f} "
-                "deg, needs a vertical force within the friction cone",
+                f"must be >= {slope:.3g}: resting on this contact, tilted by "
+                f"{math.degrees(math.atan(slope)):.1f} deg, needs a vertical force within the friction cone",
             )
     z_lo, z_hi = limits.target_height_range
     if max_height is not None:

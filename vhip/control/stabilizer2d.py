@@ -74,8 +74,8 @@ class Stabilizer2D(StabilizerBase):
         min_height: float | None = None,
     ) -> None:
         super().__init__(
-            contact, target_height, lambda_min, lambda_max, nb_steps, gravity, solver, rest_tolerance, 0.0, mass,
-            friction=friction, max_height=max_height, min_height=min_height,
+            contact, target_height, lambda_min, lambda_max, nb_steps, gravity, solver, rest_tolerance, 0.0,
+            mass, friction=friction, max_height=max_height, min_height=min_height,
         )  # fmt: skip
         self.planar_tolerance = check.real("planar_tolerance", planar_tolerance, low=0.0, unit="m/s")
 
