@@ -170,3 +170,19 @@ def test_bad_limits_name_the_field_and_the_bound(kwargs, field, match):
     with pytest.raises(vhip.ProblemError, match=match) as info:
         Stabilizer3D(foot, 0.8, LMIN, LMAX, **kwargs)
     assert info.value.field == field
+
+
+def test_fallback_returns_the_best_available_action(caplog):
+    foot = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    ctrl = Stabilizer3D(foot, 0.8, LMIN, LMAX, fallback=True, cop_margin=0.01, mass=40.0)
+    with caplog.at_level("WARNING", logger="vhip"):
+        out = ctrl.compute([0, 0, 0.8], [3.0, 0.0, 0.0])  # not capturable
+        again = ctrl.compute([0, 0, 0.8], [3.0, 0.0, 0.0])
+    assert out.fallback and "no capture solution" in out.fallback and out.status == "fallback"
+    assert again.fallback and len([r for r in caplog.records if "fallback" in r.message]) == 1
+    assert out.cop_margin == pytest.approx(0.01)  # on the shrunk polygon's front edge, braking hardest
+    local = foot.local_coordinates(out.cop)
+    assert local[0] == pytest.approx(0.12 - 0.01)
+    assert LMIN <= out.lambda_i <= LMAX and np.all(np.isfinite(out.contact_force))
+    with pytest.raises(vhip.NoSolutionFound):
+        Stabilizer3D(foot, 0.8, LMIN, LMAX).compute([0, 0, 0.8], [3.0, 0.0, 0.0])

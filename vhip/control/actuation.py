@@ -449,6 +449,7 @@ def braking_fallback(
     reason: str,
     mass: float | None = None,
     height_gains: tuple[float, float] = (40.0, 12.0),
+    margin: float = 0.0,
 ) -> Controls:
     r"""The best available action when no capture plan exists: brake as hard as the region allows.
 
@@ -457,6 +458,7 @@ def braking_fallback(
     :math:`\omega = \sqrt{g / z_f}` (on the edge the state runs towards, the
     largest horizontal braking). Stiffness: a height PD towards :math:`z_f`
     (gains [s^-2], [s^-1]), clamped to the bounds (maximal when falling fast).
+    ``margin`` [m] shrinks the region first (the stabilizer's CoP margin).
 
     Returns:
         :class:`Controls` with ``fallback=reason``.
@@ -466,7 +468,7 @@ def braking_fallback(
     z_f = check.positive("target_height", target_height, unit="m")
     g = check.positive("gravity", gravity, unit="m s^-2")
     omega = math.sqrt(g / z_f)
-    cop = region.project_inside(c + v / omega)
+    cop = region.project_inside(c + v / omega, margin)
     height = region.height_above(c)
     kp, kd = height_gains
     accel = -kp * (height - z_f) - kd * float(v @ region.normal)

@@ -17,6 +17,7 @@ threads; with ``warm_start=True`` the previous solution is kept per thread.
 
 from __future__ import annotations
 
+import logging
 import math
 import threading
 import time
@@ -46,8 +47,11 @@ from ..problem.diagnosis import Context, Diagnosis, diagnose
 from ..problem.solution import CaptureSolution
 from ..problem.status import FOUND_CODES, STATUS_OF_CODE, Code, SolutionStatus
 from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE, CycleResult, cycle_spec
+from .actuation import braking_fallback
 from .controls import Controls
 from .stabilizer import DEFAULT_COP_MARGIN, DEFAULT_REST_TOLERANCE, StabilizerBase
+
+LOGGER = logging.getLogger("vhip")
 
 ADAPTIVE_GAIN_RATIO = 0.7
 """Ratio r of the adaptive gain grid :math:`k_i = 1 + (k_{\\max} - 1) r^i`."""
@@ -105,6 +109,12 @@ class Stabilizer3D(StabilizerBase):
             (:func:`vhip.problem.timing.plan_height_range`): a plan that breaks
             it is rejected and the next CoP gain tried.
         min_height: Lowest CoM height along the plan [m] (None: no limit).
+        fallback: When no plan exists, return the best available action
+            instead of raising :class:`vhip.NoSolutionFound`: the CoP of the
+            (shrunk) polygon nearest the capture point (maximal braking) and a
+            height PD stiffness (:func:`vhip.control.actuation.braking_fallback`);
+            ``Controls.fallback`` says why, and the logger ``"vhip"`` warns
+            when a run of fallback cycles starts.
 
     Raises:
         ProblemError: A bad parameter (naming it and the bound), a contact
@@ -132,6 +142,7 @@ class Stabilizer3D(StabilizerBase):
         mass: float | None = None,
         max_height: float | None = None,
         min_height: float | None = None,
+        fallback: bool = False,
     ) -> None:
         super().__init__(
             contact, target_height, lambda_min, lambda_max, nb_steps, gravity, solver, rest_tolerance,
@@ -147,6 +158,7 @@ class Stabilizer3D(StabilizerBase):
             self.cop_gain = _gain("cop_gain", cop_gain)
             nb_gains = 1
         self.warm_start = check.boolean("warm_start", warm_start)
+        self.fallback = check.boolean("fallback", fallback)
         self._gains = tuple(
             self.cop_gain if i == 0 else 1.0 + (self.cop_gain - 1.0) * ADAPTIVE_GAIN_RATIO**i
             for i in range(nb_gains)
@@ -206,6 +218,8 @@ class Stabilizer3D(StabilizerBase):
         elapsed = time.perf_counter() - start
         code = cycle.code
         if code in FOUND_CODES:
+            if self.fallback:
+                self._local.falling_back = False
             if self.warm_start:
                 self._local.previous = out[: self.nb_steps + 1]
             return Controls._from_cycle(self, cycle, out, False, elapsed)
@@ -221,7 +235,22 @@ class Stabilizer3D(StabilizerBase):
             )
         problem = self._cycle_problem(cycle)
         solution = self._cycle_solution(problem, cycle, None, elapsed)
-        raise NoSolutionFound(problem, solution, self._diagnose(problem, cycle.cop_gain, solution.status))
+        error = NoSolutionFound(problem, solution, self._diagnose(problem, cycle.cop_gain, solution.status))
+        if self.fallback:
+            return self._fallback(c, v, error)
+        raise error
+
+    def _fallback(
+        self, com: NDArray[np.float64], comd: NDArray[np.float64], error: NoSolutionFound
+    ) -> Controls:
+        """The best available action when no plan exists (``fallback=True``), logged once per run."""
+        if not getattr(self._local, "falling_back", False):
+            LOGGER.warning("vhip: no capture plan, braking fallback (%s)", error)
+        self._local.falling_back = True
+        return braking_fallback(
+            self.contact, com, comd, self.lambda_min, self.lambda_max, self.target_height, self.gravity,
+            reason=str(error), mass=self.mass, margin=self.cop_margin,
+        )  # fmt: skip
 
     def _warm(self) -> NDArray[np.float64]:
         if self.warm_start:
@@ -369,7 +398,10 @@ class Stabilizer3D(StabilizerBase):
             if rejected is not None:
                 status, message = STATUS_OF_CODE[Code.HEIGHT_LIMIT]
                 solution = CaptureSolution(problem, status, message, self.backend.name)
-            raise NoSolutionFound(problem, solution, self._diagnose(problem, gain, solution.status))
+            error = NoSolutionFound(problem, solution, self._diagnose(problem, gain, solution.status))
+            if self.fallback:
+                return self._fallback(c, v, error)
+            raise error
         if self.warm_start:
             self._local.previous = solution.phi
         omega = solution.omega_i
