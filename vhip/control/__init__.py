@@ -2,7 +2,7 @@
 
 from .base import Controller, ControllerLimits
 from .controls import Controls
-from .peers import CapturePointController, DCMController, KoolenController
+from .peers import CapturePointController, DCMController, KoolenController, LinearFeedbackController
 from .stabilizer2d import Stabilizer2D
 from .stabilizer3d import Stabilizer3D
 
@@ -13,6 +13,7 @@ __all__ = [
     "Controls",
     "DCMController",
     "KoolenController",
+    "LinearFeedbackController",
     "Stabilizer2D",
     "Stabilizer3D",
 ]
