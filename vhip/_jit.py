@@ -61,8 +61,8 @@ _state: dict[str, Any] = {"cache": None, "compiled": False, "compiling": False, 
 def _fallback_cache_dir() -> str | None:
     """A writable directory for the compile cache when the defaults are not writable."""
     uid = os.getuid() if hasattr(os, "getuid") else "user"
-    candidate = Path(tempfile.gettempdir()) / f"vhip-numba-cache-{uid}"
     try:
+        candidate = Path(tempfile.gettempdir()) / f"vhip-numba-cache-{uid}"
         candidate.mkdir(parents=True, exist_ok=True)
         tempfile.TemporaryFile(dir=candidate).close()
     except OSError:

@@ -76,3 +76,49 @@ def test_bad_figure_options(argv, tmp_path):
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("vhip: error:"), proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["simulate", "--friction", "0.3"], "friction=0.3: must be >= 0.448"),
+        (["simulate", "--friction", "-1"], "--friction"),
+        (["simulate", "--min-height", "0.9"], "min_height=0.9"),
+        (["simulate", "--json", "/nonexistent-vhip/dir/run.json"], "does not exist"),
+    ],
+)
+def test_robot_limit_and_output_errors_say_what_is_wrong(argv, message):
+    proc = subprocess.run([sys.executable, "-m", "vhip", *argv], capture_output=True, text=True)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("vhip: error:") and message in lines[0], proc.stderr
+
+
+def test_robot_limits_reach_the_stabilizer(capsys, tmp_path):
+    out = tmp_path / "run.json"
+    argv = [
+        "simulate",
+        "--friction",
+        "0.7",
+        "--cop-margin",
+        "0.01",
+        "--cop-gain",
+        "adaptive",
+        "--json",
+        str(out),
+    ]
+    assert main(argv) == 0
+    data = json.loads(out.read_text())
+    assert data["metrics"]["came_to_rest"] is True
+    assert data["metrics"]["peak_friction"] <= 0.7 + 1e-9
+    # the height cap below the paper's rise: this push cannot be stopped with it, said as a status
+    assert main(["simulate", "--max-height", "0.85"]) == 1
+    assert "height_limit" in capsys.readouterr().out
+
+
+def test_version_and_module_entry_points():
+    import vhip
+
+    for module in ("vhip", "vhip.cli"):
+        proc = subprocess.run([sys.executable, "-m", module, "--version"], capture_output=True, text=True)
+        assert proc.returncode == 0 and proc.stdout.strip() == f"vhip {vhip.__version__}"

@@ -114,15 +114,22 @@ def physical_limit_2d(
     gravity: float,
     vertical_speed: float = 0.0,
     samples: int = 241,
+    friction: float | None = None,
 ) -> bool:
     r"""Whether some CoP held fixed on the foot's sagittal segment can stop the CoM, Eqs. (23)-(24).
 
     The CoM is ``distance`` [m] behind the contact point along the direction of
     motion, moving at ``speed`` [m/s] towards it; the CoP may be held anywhere
-    in ``[distance - half_length, distance + half_length]`` ahead of the CoM.
-    The final height is free (continuous-time bounds).
+    in ``[distance - half_length, distance + half_length]`` ahead of the CoM
+    (pass the half-length minus a CoP margin to keep one). The final height is
+    free (continuous-time bounds). With ``friction``, the CoP must also give an
+    initial force within the cone (flat foot: ``p / height <= mu``); that is
+    necessary only, so the result is an upper bound on what any controller can
+    stop under friction.
     """
     for p in np.linspace(distance - half_length, distance + half_length, samples):
+        if friction is not None and p > friction * height:
+            continue
         if p > 0 and is_viable_2d(-p, speed, height, vertical_speed, lambda_min, lambda_max, gravity):
             return True
     return False

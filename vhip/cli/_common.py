@@ -161,6 +161,24 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
         help="distance kept between the CoP and the foot's edges [m]",
     )
     group.add_argument(
+        "--friction",
+        type=number(0.0, strict=True),
+        default=None,
+        help="friction coefficient mu of the contact (default: no friction limit)",
+    )
+    group.add_argument(
+        "--max-height",
+        type=number(0.0, strict=True),
+        default=None,
+        help="highest CoM height z_bar above the contact surface along the plan [m], measured like --target-height (default: none)",
+    )
+    group.add_argument(
+        "--min-height",
+        type=number(0.0, strict=True),
+        default=None,
+        help="lowest CoM height z_bar along the plan [m] (default: none)",
+    )
+    group.add_argument(
         "--nb-steps", type=count(2, 1000), default=10, help="grid size N of the capture problem"
     )
     group.add_argument("--solver", default=None, help="capture-problem backend (dedicated, ipopt)")
@@ -191,7 +209,8 @@ def stabilizer_of(args: argparse.Namespace, contact: Any, **kwargs: Any) -> Any:
     lmin, lmax = args.lambda_bounds
     return make_stabilizer(
         args.controller, contact, target_height(args), lmin, lmax, cop_gain=args.cop_gain,
-        nb_steps=args.nb_steps, solver=args.solver, gravity=G, cop_margin=args.cop_margin, **kwargs,
+        nb_steps=args.nb_steps, solver=args.solver, gravity=G, cop_margin=args.cop_margin,
+        friction=args.friction, max_height=args.max_height, min_height=args.min_height, **kwargs,
     )  # fmt: skip
 
 
