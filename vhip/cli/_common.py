@@ -170,7 +170,10 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
         "--max-height",
         type=number(0.0, strict=True),
         default=None,
-        help="highest CoM height z_bar above the contact along the plan [m], like --target-height (default: none)",
+        help=(
+            "highest CoM height z_bar above the contact along the plan [m], "
+            "measured like --target-height (default: none)"
+        ),
     )
     group.add_argument(
         "--min-height",
