@@ -122,7 +122,7 @@ def save_plan_figure(
         raise PlanError(f"horizon={horizon!r}: must be finite and > 0 [s]")
     times = np.union1d(np.linspace(0.0, t_end, 301), solution.switch_times[solution.switch_times <= t_end])
     plan = plan_trajectory(controls, com, comd, times, g, cop_gain=cop_gain, contact=contact)
-    fig = figure((12.0, 8.0))
+    fig = figure((12.0, 8.6 if result is not None else 8.0))
     grid = fig.add_gridspec(2, 2)
     plot_stiffness_s(solution, fig.add_subplot(grid[0, 0]))
     plot_stiffness_t(solution, fig.add_subplot(grid[0, 1]), horizon=t_end)
@@ -134,8 +134,25 @@ def save_plan_figure(
         f"{solution.switch_times[-1]:.3f} s",
         fontsize="large",
     )
+    if result is not None:
+        fig.text(0.5, 0.005, receding_horizon_caption(plan, result), ha="center", va="bottom",
+                 fontsize="small")  # fmt: skip
+        fig.get_layout_engine().set(rect=(0.0, 0.06, 1.0, 0.94))
     fig.savefig(path, dpi=110)
     return path
 
 
-__all__ = ["plot_plan_vs_run", "save_plan_figure"]
+def receding_horizon_caption(plan: Plan, result: SimulationResult) -> str:
+    """Why the closed loop departs from the first plan, with the two CoM height rises [cm]."""
+    z0 = plan.local(plan.com)[0, 2]
+    planned = 100.0 * (float(np.max(plan.local(plan.com)[:, 2])) - z0)
+    realised = 100.0 * (float(np.max(plan.local(result.com)[:, 2])) - z0)
+    return (
+        f"Dashed: the plan solved once at t = 0 (CoM rise {planned:+.1f} cm). Solid: the closed loop, which "
+        f"re-solves from the measured state every {1000 * result.dt:.0f} ms cycle and applies only the first "
+        f"piece (receding horizon).\nEach new plan starts from a state that earlier plans already braked, so "
+        f"it needs less height: the realised CoM rises {realised:+.1f} cm. Both come to rest at the target."
+    )
+
+
+__all__ = ["plot_plan_vs_run", "receding_horizon_caption", "save_plan_figure"]
