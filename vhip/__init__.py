@@ -27,7 +27,6 @@ _EXPORTS: dict[str, str] = {
     "NoSolutionFound": "vhip.exceptions",
     "SolverNotFound": "vhip.exceptions",
     "MissingDependency": "vhip.exceptions",
-    "ConcurrentUseError": "vhip.exceptions",
     "PlanError": "vhip.exceptions",
     "RenderError": "vhip.exceptions",
     "HumanoidError": "vhip.exceptions",

@@ -13,7 +13,6 @@ solution, the extra to install.
     +-- NoSolutionFound     the capture problem of a cycle has no solution
     +-- SolverNotFound      unknown or uninstalled backend (also a LookupError)
     +-- MissingDependency   an optional dependency is missing (also an ImportError)
-    +-- ConcurrentUseError  an object that is not thread-safe used from two threads at once
     +-- PlanError           a plan cannot be built (no solution, bad time grid...)
     +-- RenderError         a figure, animation or video cannot be written
     +-- HumanoidError       the humanoid demos (IK or physics) failed
@@ -117,10 +116,6 @@ class MissingDependency(VHIPError, ImportError):
         super().__init__(msg)
 
 
-class ConcurrentUseError(VHIPError, RuntimeError):
-    """An object documented as not thread-safe was used from two threads at once."""
-
-
 class PlanError(VHIPError, ValueError):
     """A plan in time cannot be built (no solution, bad time grid, missing contact...)."""
 
@@ -134,7 +129,6 @@ class HumanoidError(VHIPError):
 
 
 __all__ = [
-    "ConcurrentUseError",
     "HumanoidError",
     "MissingDependency",
     "NoSolutionFound",

@@ -197,3 +197,67 @@ def test_batch_reports_ill_posed_rows_and_solves_the_others():
     for k, s in enumerate(single):
         if s.found:
             assert np.allclose(ranged.phi[k], s.phi, rtol=1e-9, atol=1e-12)
+
+
+def _peer_summary(controller, state):
+    try:
+        c = controller.compute(*state)
+    except vhip.VHIPError as exc:
+        return ("error", type(exc).__name__)
+    return (np.asarray(c.cop).round(12).tobytes(), round(c.lambda_i, 12))
+
+
+def test_2d_stabilizer_and_peers_shared_by_four_threads_give_the_serial_results():
+    from vhip.control.peers import (
+        CapturePointController,
+        DCMController,
+        KoolenController,
+        LinearFeedbackController,
+    )
+
+    rng = np.random.default_rng(11)
+    foot = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    controllers = [
+        vhip.Stabilizer2D(foot, 0.8, LMIN, LMAX),
+        CapturePointController(foot, 0.8, LMIN, LMAX),
+        DCMController(foot, 0.8, LMIN, LMAX),
+        KoolenController(foot, 0.8, LMIN, LMAX),
+        LinearFeedbackController(foot, 0.8, LMIN, LMAX),
+    ]
+    states = [
+        (
+            np.array([rng.uniform(-0.1, 0.25), 0.0, rng.uniform(0.7, 0.9)]),
+            np.array([rng.uniform(0, 1.5), 0, 0]),
+        )
+        for _ in range(400)
+    ]
+    for ctrl in controllers:
+        serial = [_peer_summary(ctrl, s) for s in states]
+        assert _run_threads(lambda s, c=ctrl: _peer_summary(c, s), states) == serial, type(ctrl).__name__
+
+
+def test_simulations_and_batches_from_four_threads_give_the_serial_results():
+    from vhip.simulation import simulate
+    from vhip.solvers.dedicated.batch import solve_capture_problems
+
+    foot = vhip.Contact.from_rpy([0.25, -0.1, 0.02], [-0.2, -0.25, 0.4], half_sizes=(0.12, 0.06))
+    ctrl = Stabilizer3D(foot, 0.8, LMIN, LMAX)
+    speeds = [0.3 + 0.1 * k for k in range(8)]
+
+    def run(v):
+        r = simulate(ctrl, [0, 0, 0.8], [v, -0.2 * v, 0.0], duration=1.5)
+        return r.com.round(12).tobytes(), tuple(r.status)
+
+    assert _run_threads(run, speeds) == [run(v) for v in speeds]
+    rng = np.random.default_rng(5)
+    n = 2000
+    args = (
+        np.full(n, LMIN), np.full(n, LMAX), np.full(n, 0.8), rng.uniform(0.6, 1.0, n),
+        rng.uniform(-0.5, 0.5, n), rng.uniform(0.0, 3.0, n), rng.uniform(3.0, 5.0, n),
+    )  # fmt: skip
+
+    def batch(_):
+        b = solve_capture_problems(*args)
+        return b.phi.round(12).tobytes(), b.codes.tobytes()
+
+    assert _run_threads(batch, [0, 1, 2, 3]) == [batch(0)] * 4
