@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -123,6 +124,19 @@ def test_compare_quick_writes_table_and_figure(tmp_path, monkeypatch):
     best = s["vhip 3D, adaptive k, z_f in [0.7, 0.9]"]
     assert best["of_physical"] >= s[compare.LIPM]["of_physical"]
     assert s["physical limit"]["of_physical"] == 1.0
+    # the figures, with the map panel (no robot limits) and without (robot limits)
+    from vhip.viz.compare_plots import save_compare_figure
+
+    sweep = compare.push_sweep(np.array([0.0, np.pi]), np.array([0.1, 0.3]), compare.ROBOT)
+    assert sweep[compare.LIPM]["violations"] >= 0 and "grid" in sweep[kept[0]]
+    speeds, heights = np.array([0.8, 1.4]), np.array([0.7, 0.9])
+    cmap = compare.capture_map(0.35, speeds, heights, [kept[0], compare.LIPM])
+    free = {"stepping": tables, "map": cmap, "sweep": sweep}
+    written = save_compare_figure(free, str(tmp_path / "c.png"), title="free")
+    assert [Path(p).name for p in written] == ["c.png", "c_stepping.png", "c_map.png", "c_pushes.png"]
+    robot = save_compare_figure({"stepping": tables, "sweep": sweep}, str(tmp_path / "r.png"))
+    assert [Path(p).name for p in robot] == ["r.png", "r_stepping.png", "r_pushes.png"]
+    assert all(Path(p).stat().st_size > 5_000 for p in written + robot)
 
 
 def test_batch_open_loop_map_matches_the_stabilizer_verdict():

@@ -35,7 +35,11 @@ def run(args: argparse.Namespace) -> int:
         json.dump(results, handle)
     with open(os.path.join(args.out, "compare.md"), "w", encoding="utf-8") as handle:
         handle.write(results["markdown"])
-    save_compare_figure(results, os.path.join(args.out, "compare.png"))
+    save_compare_figure(results, os.path.join(args.out, "compare.png"), title="Without robot limits")
+    robot = results["robot"]
+    save_compare_figure(
+        robot, os.path.join(args.out, "compare_robot.png"), title=robot["limits"]["name"].capitalize()
+    )
     print(results["markdown"], end="")
     print(f"wrote {args.out}/compare.md, compare.json, compare*.png in {results['seconds']:.0f} s")
     return 0

@@ -15,23 +15,28 @@ _STYLES = ("-", "--", ":", "-.", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)), (0, (1, 2
 _MARKERS = ("o", "s", "^", "v", "D", "x", "+", "*")
 
 
-def save_compare_figure(results: dict[str, Any], path: str) -> list[str]:
-    """Draw the three panels of a :func:`vhip.analysis.compare.run_comparison` result.
+def save_compare_figure(results: dict[str, Any], path: str, title: str | None = None) -> list[str]:
+    """Draw the panels of a :func:`vhip.analysis.compare.run_comparison` result.
 
-    Legends sit outside the data (below each panel); curves that coincide
-    (capture point and DCM feedback often do) get distinct line styles and
-    markers. Writes ``path`` and ``<stem>_stepping``, ``_map``, ``_pushes``
-    beside it; returns the paths written.
+    Stepping speeds, capture regions (when ``results`` has a ``"map"``: the
+    run without robot limits) and the push sweep. Legends sit outside the data
+    (below each panel); curves that coincide (capture point and DCM feedback
+    often do) get distinct line styles and markers. Writes ``path`` and
+    ``<stem>_stepping``, ``_map``, ``_pushes`` beside it; returns the paths
+    written. ``results["robot"]`` gives the same figure with robot limits.
     """
     require("matplotlib")
     from matplotlib import colormaps
 
-    tables, cmap, sweep = results["stepping"], results["map"], results["sweep"]
+    tables, cmap, sweep = results["stepping"], results.get("map"), results["sweep"]
     methods = [name for name in sweep if name not in ("directions", "magnitudes")]
     names = [*methods, "physical limit"]
     colors = colormaps["tab10"](np.linspace(0, 1, 10))
-    fig = figure((18.0, 7.4))
-    axes = fig.subplots(1, 3, width_ratios=[1.25, 1.0, 1.0])
+    panels = ("stepping", "map", "pushes") if cmap is not None else ("stepping", "pushes")
+    fig = figure((18.0, 7.4) if cmap is not None else (13.0, 7.4))
+    axes = fig.subplots(1, len(panels), width_ratios=[1.25, 1.0, 1.0][: len(panels)])
+    if title:
+        fig.suptitle(title)
     ax = axes[0]
     for k, table in enumerate(tables):
         speeds = np.array(table["speeds"])
@@ -48,22 +53,23 @@ def save_compare_figure(results: dict[str, Any], path: str) -> list[str]:
     ax.set_xlabel("approach speed towards the contact [m/s]")
     ax.set_title("Stepping: speeds brought to rest\n(contact 0.20 m or 0.35 m ahead, flat foot)")
     ax.grid(True, axis="x", alpha=0.3)
-    ax = axes[1]
-    speeds, heights = np.array(cmap["speeds"]), np.array(cmap["heights"])
-    shown = [n for n in cmap if n not in ("speeds", "heights")]
-    for i, name in enumerate(shown):
-        grid = np.array(cmap[name], dtype=float)
-        color = "black" if name == "physical limit" else colors[i % 10]
-        style = _STYLES[i % len(_STYLES)]
-        ax.contour(speeds, heights, grid, levels=[0.5], colors=[color], linewidths=2.2 - 0.25 * i,
-                   linestyles=[style])  # fmt: skip
-        ax.plot([], [], color=color, linestyle=style, label=name)
-    ax.set_xlabel("approach speed [m/s]")
-    ax.set_ylabel("initial CoM height [m]")
-    ax.set_title("Capture regions, contact 0.35 m ahead\n(inside each curve: brought to rest)")
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, frameon=False)
-    ax.grid(True, alpha=0.3)
-    ax = axes[2]
+    if cmap is not None:
+        ax = axes[1]
+        speeds, heights = np.array(cmap["speeds"]), np.array(cmap["heights"])
+        shown = [n for n in cmap if n not in ("speeds", "heights")]
+        for i, name in enumerate(shown):
+            grid = np.array(cmap[name], dtype=float)
+            color = "black" if name == "physical limit" else colors[i % 10]
+            style = _STYLES[i % len(_STYLES)]
+            ax.contour(speeds, heights, grid, levels=[0.5], colors=[color], linewidths=2.2 - 0.25 * i,
+                       linestyles=[style])  # fmt: skip
+            ax.plot([], [], color=color, linestyle=style, label=name)
+        ax.set_xlabel("approach speed [m/s]")
+        ax.set_ylabel("initial CoM height [m]")
+        ax.set_title("Capture regions, contact 0.35 m ahead\n(inside each curve: brought to rest)")
+        ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, frameon=False)
+        ax.grid(True, alpha=0.3)
+    ax = axes[-1]
     mags = np.array(sweep["magnitudes"])
     spread = 0.004 * (mags.max() - mags.min() if len(mags) > 1 else 1.0)
     for i, name in enumerate(methods):
@@ -80,7 +86,7 @@ def save_compare_figure(results: dict[str, Any], path: str) -> list[str]:
     stem, ext = os.path.splitext(path)
     fig.canvas.draw()
     renderer = fig.canvas.get_renderer()
-    for ax, suffix in zip(axes, ("stepping", "map", "pushes"), strict=True):
+    for ax, suffix in zip(axes, panels, strict=True):
         box = ax.get_tightbbox(renderer).transformed(fig.dpi_scale_trans.inverted())
         panel = f"{stem}_{suffix}{ext}"
         fig.savefig(panel, dpi=110, bbox_inches=box.expanded(1.02, 1.02))

@@ -42,9 +42,12 @@ def new_axes(projection: str | None = None) -> Axes:
 def figure(size: tuple[float, float]) -> Figure:
     """A figure outside pyplot (Agg canvas), safe in scripts, tests and threads."""
     require("matplotlib")
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    return Figure(figsize=size, layout="constrained")
+    fig = Figure(figsize=size, layout="constrained")
+    FigureCanvasAgg(fig)  # a canvas that can render (tight boxes, pixel buffers) without pyplot
+    return fig
 
 
 def bounds_lines(ax: Axes, lo: float, hi: float, label: str) -> None:
