@@ -72,10 +72,16 @@ def real(
         x = value
     elif isinstance(value, bool) or isinstance(value, np.bool_):
         raise error(field, value, "must be a number, not a boolean")
-    elif isinstance(value, (int, float, np.integer, np.floating)):
-        x = float(value)
-    elif isinstance(value, np.ndarray) and value.shape == () and value.dtype.kind in _REAL_KINDS:
-        x = float(value)
+    elif isinstance(value, (np.timedelta64, np.datetime64)):
+        raise error(field, value, "must be a plain number, not a time value")
+    elif isinstance(value, (int, float, np.integer, np.floating)) or (
+        isinstance(value, np.ndarray) and value.shape == () and value.dtype.kind in _REAL_KINDS
+    ):
+        try:
+            x = float(value)
+        except OverflowError:
+            raise error(field, value if not isinstance(value, int) else "<huge integer>",
+                        "must be a finite number (this integer does not fit a float)") from None  # fmt: skip
     else:
         raise error(field, value, "must be a real number")
     suffix = f" [{unit}]" if unit else ""
@@ -167,17 +173,28 @@ def real_array(field: str, value: Any, *, error: Any = ProblemError) -> NDArray[
     return np.asarray(_numeric(field, value, error), dtype=np.float64)
 
 
+#: Largest magnitude accepted in a position or velocity vector [m, m/s]: far beyond any robot, small
+#: enough that squares and products of states stay finite.
+MAX_VECTOR_ENTRY = 1e9
+
+
 def vector(field: str, value: Any, size: int = 3, *, error: Any = StateError) -> NDArray[np.float64]:
-    """A finite float64 vector of ``size`` entries (a copy); a column or a row of ``size`` is flattened."""
+    """A finite float64 vector of ``size`` entries (a copy); a column or a row of ``size`` is flattened.
+
+    Entries must lie within :data:`MAX_VECTOR_ENTRY` in magnitude.
+    """
     if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (size,):
-        if bool(np.isfinite(value).all()):
+        if bool((np.abs(value) <= MAX_VECTOR_ENTRY).all()):
             return value.copy()
     arr = _numeric(field, value, error)
     if arr.size != size or (arr.ndim > 1 and max(arr.shape) != size) or arr.ndim > 2:
         raise error(field, value, f"must be a {size}-vector")
-    arr = np.array(arr.reshape(size), dtype=np.float64)
+    with np.errstate(over="ignore", invalid="ignore"):
+        arr = np.array(arr.reshape(size), dtype=np.float64)
     if not np.all(np.isfinite(arr)):
         raise error(field, value, "must be finite (no NaN or inf)")
+    if not np.all(np.abs(arr) <= MAX_VECTOR_ENTRY):
+        raise error(field, value, f"entries must be within +-{MAX_VECTOR_ENTRY:g} (metres or m/s)")
     return arr
 
 

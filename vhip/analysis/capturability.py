@@ -20,6 +20,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .. import _validation as check
 from ..control.base import Controller
 from ..exceptions import NoSolutionFound, ProblemError, StateError
 from ..problem.capture_problem import CaptureProblem
@@ -94,9 +95,12 @@ def is_capturable(controller: Controller, com: ArrayLike, comd: ArrayLike) -> bo
 
     Raises:
         ProblemError: ``controller`` is not a :class:`vhip.control.Controller`.
+        StateError: ``com`` or ``comd`` is not a finite 3-vector (bad input is
+            an error, not an uncapturable state).
     """
     if not isinstance(controller, Controller):
         raise ProblemError("controller", controller, "must be a vhip.control.Controller")
+    com, comd = check.vector3("com", com), check.vector3("comd", comd)
     try:
         controller.compute(com, comd)
     except (NoSolutionFound, StateError):

@@ -115,9 +115,9 @@ class StabilizerBase(Controller):
             limits, contact, friction, min_height, max_height
         )
         margin = contact.check_margin(cop_margin)
-        self.rest_tolerance = check.real("rest_tolerance", rest_tolerance, low=0.0, unit="m")
+        self.rest_tolerance = check.real("rest_tolerance", rest_tolerance, low=0.0, high=0.1, unit="m")
         if mass is not None:
-            mass = check.positive("mass", mass, unit="kg")
+            mass = check.real("mass", mass, low=0.0, high=1e5, strict_low=True, unit="kg")
         if solver is not None and not isinstance(solver, str):
             raise ProblemError("solver", solver, "must be a solver name (see vhip.available_solvers) or None")
         self.backend = get_backend(solver)

@@ -149,8 +149,9 @@ class Stabilizer3D(StabilizerBase):
             cop_margin, mass, friction=friction, max_height=max_height, min_height=min_height,
         )  # fmt: skip
         self.adaptive = isinstance(cop_gain, str) and cop_gain == "adaptive"
+        top_gain = _gain("max_cop_gain", max_cop_gain)  # checked always, used by the adaptive gain
         if self.adaptive:
-            self.cop_gain = _gain("max_cop_gain", max_cop_gain)
+            self.cop_gain = top_gain
             nb_gains = ADAPTIVE_GAIN_COUNT
         else:
             if isinstance(cop_gain, str):
@@ -191,6 +192,14 @@ class Stabilizer3D(StabilizerBase):
         self._local = threading.local()
 
     # The control cycle --------------------------------------------------------
+
+    def __getstate__(self) -> dict[str, Any]:
+        # the per-thread warm starts are not part of the controller: a copy starts cold
+        return {k: v for k, v in self.__dict__.items() if k != "_local"}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)
+        self._local = threading.local()
 
     def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         """Controls for the measured CoM position [m] and velocity [m/s] (world frame).

@@ -36,6 +36,10 @@ E_Z.setflags(write=False)
 MAX_TILT = math.pi / 2
 
 
+#: Tolerance on the horizontal unit axes passed to :meth:`Contact.horizontal_halfspace`.
+AXIS_TOLERANCE = 1e-6
+
+
 def rotation_from_rpy(roll: float, pitch: float, yaw: float) -> NDArray[np.float64]:
     r"""Rotation matrix :math:`R = R_z(\text{yaw}) R_y(\text{pitch}) R_x(\text{roll})`.
 
@@ -182,6 +186,16 @@ class Contact:
     def __delattr__(self, name: str) -> None:
         raise AttributeError("Contact is immutable")
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # pickled as its constructor call (an immutable value: the copy is validated again)
+        return (Contact, (self.position.copy(), self.rotation.copy(), None, self.vertices.copy()))
+
+    def __copy__(self) -> Contact:
+        return self
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> Contact:
+        return self
+
     @classmethod
     def from_rpy(
         cls,
@@ -276,8 +290,8 @@ class Contact:
         return float(np.min(self._b - self._A @ self.local_coordinates(point)))
 
     def contains(self, point: ArrayLike, margin: float = 0.0) -> bool:
-        """Whether a point's projection is inside the polygon by at least ``margin`` [m]."""
-        return self.margin(point) >= margin
+        """Whether a point's projection is inside the polygon by at least ``margin`` [m] (may be < 0)."""
+        return self.margin(point) >= check.real("margin", margin, unit="m", error=ProblemError)
 
     def surface_height(self, x: float, y: float) -> float:
         """World height [m] of the contact plane at the horizontal position (x, y)."""
@@ -317,6 +331,11 @@ class Contact:
         """2x2 matrix from horizontal CoP coordinates (in e_x, e_y) to contact-frame coordinates."""
         ex = check.vector("e_x", e_x, 3, error=ProblemError)
         ey = check.vector("e_y", e_y, 3, error=ProblemError)
+        for field, axis, value in (("e_x", ex, e_x), ("e_y", ey, e_y)):
+            if abs(axis[2]) > AXIS_TOLERANCE or abs(axis @ axis - 1.0) > AXIS_TOLERANCE:
+                raise ProblemError(field, value, "must be a horizontal unit vector")
+        if abs(ex @ ey) > AXIS_TOLERANCE:
+            raise ProblemError("e_y", e_y, "must be orthogonal to e_x")
         n = self.normal
         lift_x = ex - (ex @ n / n[2]) * E_Z
         lift_y = ey - (ey @ n / n[2]) * E_Z
@@ -328,6 +347,10 @@ class Contact:
 
         The point is first projected orthogonally onto the contact plane.
         """
+        margin = check.nonnegative("margin", margin, unit="m")
+        if margin >= self.inradius:
+            raise ProblemError("margin", margin, f"must be < the inradius {self.inradius * 1e3:.1f} mm: "
+                               "the polygon shrunk by it is empty")  # fmt: skip
         q = self.local_coordinates(point)
         b = self._b - margin
         if np.all(self._A @ q <= b):

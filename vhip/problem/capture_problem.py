@@ -161,6 +161,17 @@ class ProblemLimits:
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"ProblemLimits is immutable (cannot set {name!r})")
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # pickled as its constructor call (validated again when loaded)
+        args = (self.lambda_min, self.lambda_max, self.target_height, self.nb_steps, self.gravity)
+        return (ProblemLimits, args)
+
+    def __copy__(self) -> ProblemLimits:
+        return self
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> ProblemLimits:
+        return self
+
     @property
     def record(self) -> NDArray[Any]:
         """The read-only :data:`LIMITS_DTYPE` record the kernels read."""
@@ -403,19 +414,28 @@ class CaptureProblem:
     def _phi(self, phi: Any) -> NDArray[np.float64]:
         return check.array("phi", phi, (self.nb_steps + 1,), finite=False)
 
+    def _candidate(self, phi: Any) -> NDArray[np.float64]:
+        """``phi`` checked as a point where Eqs. (30)-(32) are defined: finite, phi_0 = 0, phi_j > 0."""
+        x = self._phi(phi)
+        if not np.all(np.isfinite(x)):
+            raise ProblemError("phi", phi, "must be finite")
+        if x[0] != 0.0 or not np.all(x[1:] > 0.0):
+            raise ProblemError("phi", phi, "must have phi_0 = 0 and phi_j > 0 for j >= 1 [s^-2]")
+        return x
+
     def boundedness(self, phi: Any) -> float:
         """Residual of the boundedness equality (44) [s]; zero when satisfied."""
         return boundedness_residual(
-            self._phi(phi), np.ascontiguousarray(self.delta), self._zbar, self._zbar_deriv, self.gravity
+            self._candidate(phi), np.ascontiguousarray(self.delta), self._zbar, self._zbar_deriv, self.gravity
         )
 
     def cost(self, phi: Any) -> float:
         """Cost (32) [s^-4]."""
-        return stiffness_variation_cost(self._phi(phi), np.ascontiguousarray(self.delta))
+        return stiffness_variation_cost(self._candidate(phi), np.ascontiguousarray(self.delta))
 
     def lambdas(self, phi: Any) -> NDArray[np.float64]:
         r"""Stiffnesses :math:`\lambda_0, \dots, \lambda_{N-1}` [s^-2]."""
-        return lambdas_from_phi(self._phi(phi), np.ascontiguousarray(self.delta))
+        return lambdas_from_phi(self._candidate(phi), np.ascontiguousarray(self.delta))
 
     def constraint_violation(self, phi: Any) -> float:
         """Largest violation of any constraint: linear rows [s^-2] and |h| [s] (inf if not a candidate)."""

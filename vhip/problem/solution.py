@@ -217,11 +217,13 @@ class CaptureSolution:
     def omega_from_s(self, s: ArrayLike) -> NDArray[np.float64]:
         r"""Damping :math:`\omega(s) = \sqrt{\varphi(s)} / s` [s^-1] (:math:`\sqrt{\lambda_0}` at 0)."""
         s_val = _argument("s", s, 0.0, 1.0)
-        phi_s, _ = self._phi_of_s(s_val)
+        phi_s, j = self._phi_of_s(s_val)
         _, _, lambdas = self._require()
-        with np.errstate(divide="ignore", invalid="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore", under="ignore"):
             omega = np.sqrt(np.maximum(phi_s, 0.0)) / s_val
-        return np.where(s_val > 0.0, omega, np.sqrt(lambdas[0]))
+        # first segment: phi(s) = lambda_0 s^2 exactly (phi_0 = 0), so omega = sqrt(lambda_0) for
+        # every s in [0, s_1], without the underflow of phi(s) for tiny s
+        return np.where((j == 0) | (s_val <= 0.0), np.sqrt(lambdas[0]), omega)
 
     def t_from_s(self, s: ArrayLike) -> NDArray[np.float64]:
         """Time [s] at which the plan reaches ``s`` in (0, 1] (infinite at 0)."""
@@ -267,7 +269,12 @@ class CaptureSolution:
         \tau))` with :math:`v = \sqrt{\lambda_j} / \omega_0` (the paper's
         :math:`v_j = \lambda_j / \omega(s_j)` lost a square root).
         """
-        return self.omega_from_s(self.s_from_t(t))
+        t_val = _argument("t", t, 0.0, math.inf)
+        j, _ = self._segment_of_t(t_val)
+        _, _, lambdas = self._require()
+        # after the last switch the plan is on its first segment, where omega = sqrt(lambda_0)
+        # exactly (s(t) underflows there for large t)
+        return np.where(j == 0, np.sqrt(lambdas[0]), self.omega_from_s(self.s_from_t(t_val)))
 
     def lambda_from_t(self, t: ArrayLike) -> NDArray[np.float64]:
         r"""Stiffness :math:`\lambda(t)` [s^-2], piecewise constant between switch times."""

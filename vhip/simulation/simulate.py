@@ -20,7 +20,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _validation as check
 from ..control.base import Controller
-from ..exceptions import NoSolutionFound, ProblemError, VHIPError
+from ..exceptions import NoSolutionFound, ProblemError, StateError, VHIPError
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
 from .push import Push, as_push
@@ -77,7 +77,8 @@ def simulate(
     dt = check.positive("dt", dt, unit="s")
     duration = check.nonnegative("duration", duration, unit="s")
     limit = check.integer("max_cycles", max_cycles, low=1, high=100_000_000)
-    nb_cycles = math.floor(duration / dt + 1e-9)
+    ratio = duration / dt
+    nb_cycles = math.floor(ratio + 1e-9) if ratio <= 1e15 else math.inf
     if nb_cycles > limit:
         raise ProblemError(
             "duration",
@@ -87,7 +88,9 @@ def simulate(
         )
     c = check.vector3("com", com)
     v = check.vector3("comd", comd)
-    rest_tolerance = check.positive("rest_tolerance", rest_tolerance, unit="m")
+    rest_tolerance = check.real(
+        "rest_tolerance", rest_tolerance, low=0.0, high=0.1, strict_low=True, unit="m"
+    )
     stop_at_rest = check.boolean("stop_at_rest", stop_at_rest)
     gravity = controller.gravity
     heights = controller.target_height_range
@@ -110,6 +113,8 @@ def simulate(
     index: list[int] = []
     failure = None
     contact = controller.contact
+    if not contact.height_above(c) > 0.0:
+        raise StateError("com", c.tolist(), "the initial CoM must be above the contact surface")
     start = time.perf_counter()
     for k in range(nb_cycles):
         t = k * dt

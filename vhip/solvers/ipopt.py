@@ -77,6 +77,9 @@ class IpoptBackend(Backend):
         require("casadi")
         self._local = threading.local()
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (IpoptBackend, ())  # the per-thread NLPs are rebuilt where it is loaded
+
     def _nlp(self, problem: CaptureProblem) -> Any:
         cache = getattr(self._local, "nlps", None)
         if cache is None:

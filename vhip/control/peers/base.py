@@ -61,7 +61,7 @@ class PeerController(Controller):
         check_rest_height(limits)
         margin = contact.check_margin(cop_margin)
         if mass is not None:
-            mass = check.positive("mass", mass, unit="kg")
+            mass = check.real("mass", mass, low=0.0, high=1e5, strict_low=True, unit="kg")
         self.contact = contact
         self.gravity = limits.gravity
         self.limits = ControllerLimits(

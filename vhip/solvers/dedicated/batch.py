@@ -10,7 +10,11 @@ solved as usual.
 
 from __future__ import annotations
 
+import os
+import threading
+import types
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from numba import prange
@@ -29,8 +33,7 @@ CHUNK = 256
 """Rows solved by one thread with one workspace."""
 
 
-@jit(parallel=True)
-def _solve_many(
+def _solve_rows(
     grid,
     lmin,
     lmax,
@@ -70,11 +73,63 @@ def _solve_many(
                 out_code[i] = code
                 continue
             code, it, cost, _, _ = optimize_rows(
-                grid, lo, hi, alpha, beta, warm, max_iter, out_phi[i], out_lambdas[i], ws, iws
+                grid,
+                lo,
+                hi,
+                lmin[i],
+                lmax[i],
+                alpha,
+                beta,
+                warm,
+                max_iter,
+                out_phi[i],
+                out_lambdas[i],
+                ws,
+                iws,
             )
             out_code[i] = code
             out_cost[i] = cost
             out_iters[i] = it
+
+
+def _renamed(func: Any, name: str) -> Any:
+    """A copy of ``func`` under another name (numba's disk cache is keyed by the function's name)."""
+    copy = types.FunctionType(func.__code__, func.__globals__, name, func.__defaults__, func.__closure__)
+    copy.__qualname__ = name
+    return copy
+
+
+#: The batch kernel over the cores (numba's threading layer) and on one core (``prange`` = ``range``).
+_solve_many = jit(parallel=True)(_solve_rows)
+_solve_many_serial = jit(_renamed(_solve_rows, "_solve_rows_serial"))
+
+_parallel_lock = threading.Lock()
+_parallel = {"used_in": None, "forked": False}
+
+
+def _after_fork_in_child() -> None:
+    # a child forked after the parent ran a parallel region must not enter one: GNU OpenMP
+    # kills (or hangs) a forked child that does
+    if _parallel["used_in"] is not None:
+        _parallel["forked"] = True
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_after_fork_in_child)
+
+
+def _run_kernel(*args: object) -> None:
+    """Run the batch kernel: in parallel, one call at a time; serially in a forked child.
+
+    Parallel calls are serialised by a lock (each already uses every core, and
+    numba's ``workqueue`` threading layer aborts on concurrent parallel regions).
+    """
+    if _parallel["forked"]:
+        _solve_many_serial(*args)
+        return
+    with _parallel_lock:
+        _parallel["used_in"] = os.getpid()
+        _solve_many(*args)
 
 
 @dataclass
@@ -106,8 +161,9 @@ class BatchSolution:
     invalid: dict[int, str] = field(default_factory=dict)
 
     def status(self, index: int) -> SolutionStatus:
-        """Status of problem ``index``."""
-        return STATUS_OF_CODE[int(self.codes[index])][0]
+        """Status of problem ``index`` (an integer in ``[-len, len)``)."""
+        i = check.integer("index", index, low=-len(self.codes), high=len(self.codes) - 1)
+        return STATUS_OF_CODE[int(self.codes[i])][0]
 
     def __len__(self) -> int:
         return len(self.codes)
@@ -199,7 +255,7 @@ def solve_capture_problems(
     iters = np.zeros(m, dtype=np.int64)
     ensure_compiled()
     clean = {k: np.where(valid, v, 1.0) for k, v in data.items()}  # keep NaN out of the kernel
-    _solve_many(
+    _run_kernel(
         packed_grid(n),
         clean["lambda_min"],
         np.where(valid, data["lambda_max"], 2.0),
@@ -239,7 +295,10 @@ def solve_capture_problems(
 def _invalid_rows(data: dict[str, NDArray[np.float64]]) -> dict[int, str]:
     """Row index -> reason, for rows the scalar CaptureProblem would reject (same rules)."""
     reasons: dict[int, str] = {}
-    checks = [(f"{name} is not finite", ~np.isfinite(values)) for name, values in data.items()]
+    public = {"z_low": "target_height (z_min)", "z_high": "target_height (z_max)"}
+    checks = [
+        (f"{public.get(name, name)} is not finite", ~np.isfinite(values)) for name, values in data.items()
+    ]
     checks += [
         ("lambda_min must be > 0", data["lambda_min"] <= 0),
         ("lambda_max must be > lambda_min", data["lambda_min"] >= data["lambda_max"]),
@@ -258,6 +317,12 @@ def _invalid_rows(data: dict[str, NDArray[np.float64]]) -> dict[int, str]:
 @warmup("batch solver (parallel)")
 def _warmup() -> None:
     solve_capture_problems(0.981, 19.62, 0.8, [0.85, 0.9], 0.1, 2.5, 4.4)
+    forked = _parallel["forked"]
+    _parallel["forked"] = True  # compile the one-core version too (used in forked children)
+    try:
+        solve_capture_problems(0.981, 19.62, 0.8, [0.85, 0.9], 0.1, 2.5, 4.4)
+    finally:
+        _parallel["forked"] = forked
 
 
 __all__ = ["BatchSolution", "solve_capture_problems"]

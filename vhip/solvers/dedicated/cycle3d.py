@@ -171,7 +171,19 @@ def cycle3d(com, comd, spec, A, b, grid, warm, out):
         if code != Code.FEASIBLE_VERDICT.value:
             continue
         code, it, cost, omega, lam = optimize_rows(
-            grid, lo, hi, alpha, beta, warm, p.max_iterations, phi, lambdas, ws, iws
+            grid,
+            lo,
+            hi,
+            p.lambda_min,
+            p.lambda_max,
+            alpha,
+            beta,
+            warm,
+            p.max_iterations,
+            phi,
+            lambdas,
+            ws,
+            iws,
         )
         iters += it
         if code != Code.OPTIMAL.value and code != Code.FEASIBLE.value:

@@ -589,11 +589,17 @@ def _accept(phi, delta, lo, hi, alpha, beta, rows):
 
 
 @jit
-def _finish(phi, delta, lambdas):
-    """Fill the stiffnesses of ``phi``; return (cost (32), omega_i, lambda_i)."""
+def _finish(phi, delta, lambda_min, lambda_max, lambdas):
+    r"""Fill the stiffnesses of ``phi``; return (cost (32), omega_i, lambda_i).
+
+    Each :math:`\lambda_j = (\varphi_{j+1} - \varphi_j) / \Delta_j` is
+    clamped to :math:`[\lambda_{\min}, \lambda_{\max}]`: an accepted ``phi``
+    meets its rows to the solver tolerance, and the difference of two large
+    phis can round outside the bounds by ~1e-12 relative at large N.
+    """
     n = delta.shape[0]
     for j in range(n):
-        lambdas[j] = (phi[j + 1] - phi[j]) / delta[j]
+        lambdas[j] = min(max((phi[j + 1] - phi[j]) / delta[j], lambda_min), lambda_max)
     return stiffness_variation_cost(phi, delta), math.sqrt(phi[n]), lambdas[n - 1]
 
 
@@ -604,12 +610,13 @@ def workspace(n):
 
 
 @jit
-def optimize_rows(grid, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, ws, iws):
+def optimize_rows(grid, lo, hi, lambda_min, lambda_max, alpha, beta, warm, max_iter, phi, lambdas, ws, iws):
     """Optimise a problem whose exact verdict (:func:`check_rows`) said feasible.
 
     Args:
         grid: Packed grid (:func:`vhip.problem.boundedness.packed_grid`).
         lo, hi: Row bounds (:func:`vhip.problem.polytope.fill_rows`).
+        lambda_min, lambda_max: Stiffness bounds [s^-2] (the profile is clamped to them).
         alpha, beta: :math:`\\bar{z}_i / g` [s^2] and :math:`\\dot{\\bar{z}}_i / g` [s].
         warm: Initial guess (N + 1 values) or an empty array.
         max_iter: Iteration cap of each phase.
@@ -630,7 +637,7 @@ def optimize_rows(grid, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, ws, i
         _initial_point(delta, s, lo, hi, alpha, beta, phi, act, ws)
     code, iters = active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws)
     if code == Code.OPTIMAL.value and _accept(phi, delta, lo, hi, alpha, beta, rows):
-        cost, omega, lam = _finish(phi, delta, lambdas)
+        cost, omega, lam = _finish(phi, delta, lambda_min, lambda_max, lambdas)
         return Code.OPTIMAL.value, iters, cost, omega, lam
     # fallback: restart from the feasible point of [phi_min, phi_max] where h = 0
     _root_on_segment(phi_min, phi_max, delta, alpha, beta, feas, 1e-15, 200)
@@ -641,12 +648,12 @@ def optimize_rows(grid, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, ws, i
     code2, iters2 = active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws)
     iters += iters2
     if code2 == Code.OPTIMAL.value and _accept(phi, delta, lo, hi, alpha, beta, rows):
-        cost, omega, lam = _finish(phi, delta, lambdas)
+        cost, omega, lam = _finish(phi, delta, lambda_min, lambda_max, lambdas)
         return Code.OPTIMAL.value, iters, cost, omega, lam
     for i in range(n + 1):
         phi[i] = feas[i]
     if abs(boundedness_residual_scaled(phi, delta, alpha, beta)) <= FEASIBLE_TOLERANCE:
-        cost, omega, lam = _finish(phi, delta, lambdas)
+        cost, omega, lam = _finish(phi, delta, lambda_min, lambda_max, lambdas)
         return Code.FEASIBLE.value, iters, cost, omega, lam
     for i in range(n + 1):
         phi[i] = 0.0
@@ -704,7 +711,9 @@ def solve_problem(grid, limits, zbar, zbar_deriv, omega_min, omega_max, warm, ma
     code = check_rows(delta, lo, hi, alpha, beta, ws)
     if code != Code.FEASIBLE_VERDICT.value:
         return code, 0, 0.0, 0.0, 0.0
-    return optimize_rows(grid, lo, hi, alpha, beta, warm, max_iter, phi, lambdas, ws, iws)
+    return optimize_rows(
+        grid, lo, hi, lim.lambda_min, lim.lambda_max, alpha, beta, warm, max_iter, phi, lambdas, ws, iws
+    )
 
 
 @warmup("dedicated solver")

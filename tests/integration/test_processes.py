@@ -1,0 +1,76 @@
+"""vhip in forked children and under numba's workqueue threading layer."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+pytestmark = pytest.mark.integration
+
+FORK = textwrap.dedent(
+    """
+    import multiprocessing as mp
+    import numpy as np
+    import vhip
+
+    def batch(k):
+        return int(vhip.solve_capture_problems(0.981, 19.62, 0.8, np.linspace(0.6, 1.0, 100), 0.0, 2.0, 4.0 + k).found.sum())
+
+    def cycle(k):
+        foot = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+        return vhip.Stabilizer3D(foot, 0.8, 0.981, 19.62).compute([-0.1, 0, 0.8], [0.35 + 0.01 * k, 0, 0]).lambda_i
+
+    if __name__ == "__main__":
+        parent = [batch(k) for k in range(3)], [cycle(k) for k in range(3)]  # the parent used every kernel
+        with mp.get_context("fork").Pool(2) as pool:
+            children = pool.map(batch, range(3)), pool.map(cycle, range(3))
+        print("same" if children == parent else f"differ {children} {parent}")
+    """
+)
+
+THREADS = textwrap.dedent(
+    """
+    import threading
+    import numpy as np
+    import vhip
+
+    args = (0.981, 19.62, 0.8, np.linspace(0.6, 1.0, 3000), 0.0, 2.0, 4.0)
+    serial = vhip.solve_capture_problems(*args).phi.tobytes()
+    out = []
+
+    def work():
+        for _ in range(4):
+            out.append(vhip.solve_capture_problems(*args).phi.tobytes() == serial)
+
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    print("same" if len(out) == 16 and all(out) else f"differ {out}")
+    """
+)
+
+
+def _run(code: str, tmp_path, **env: str) -> subprocess.CompletedProcess:
+    script = tmp_path / "child.py"
+    script.write_text(code)
+    return subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=600, env={**os.environ, **env}
+    )
+
+
+@pytest.mark.skipif(not hasattr(os, "fork"), reason="no fork on this platform")
+def test_forked_children_solve_after_the_parent_did(tmp_path):
+    proc = _run(FORK, tmp_path)
+    assert proc.returncode == 0 and proc.stdout.strip() == "same", proc.stdout + proc.stderr
+    assert "GNU OpenMP" not in proc.stderr
+
+
+def test_batch_from_threads_under_the_workqueue_layer(tmp_path):
+    proc = _run(THREADS, tmp_path, NUMBA_THREADING_LAYER="workqueue")
+    assert proc.returncode == 0 and proc.stdout.strip() == "same", proc.stdout + proc.stderr
