@@ -18,7 +18,8 @@ FORK = textwrap.dedent(
     import vhip
 
     def batch(k):
-        return int(vhip.solve_capture_problems(0.981, 19.62, 0.8, np.linspace(0.6, 1.0, 100), 0.0, 2.0, 4.0 + k).found.sum())
+        heights = np.linspace(0.6, 1.0, 100)
+        return int(vhip.solve_capture_problems(0.981, 19.62, 0.8, heights, 0.0, 2.0, 4.0 + k).found.sum())
 
     def cycle(k):
         foot = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
