@@ -3,11 +3,12 @@ r"""The point-mass balance controller on the robot: actuation-aware limits, vhip
 :func:`planning_limits` measures, on the Pinocchio model at the standing
 pose, what :mod:`vhip.control.actuation` needs (ankle joint centres and axes
 in the sole frames, leg joints' moment arms about the leg line, torque
-limits) and returns the CoP region and stiffness bounds the plan may use.
+limits) and returns the CoP region and stiffness bounds the plan may use,
+with the highest CoM height the legs reach (:func:`~.stance.reach_height`).
 :class:`BalanceController` runs :class:`vhip.control.Stabilizer3D` (adaptive
-CoP gain) or :class:`vhip.control.DCMController` on them and never stops: when
-the stabilizer finds no plan it applies
-:func:`vhip.control.actuation.braking_fallback` and logs it.
+CoP gain, ``max_height`` = that reach, ``cop_margin``, ``friction``,
+``fallback=True``: the braking action when no plan exists) or
+:class:`vhip.control.DCMController` on them, and counts the fallback cycles.
 """
 
 from __future__ import annotations
@@ -20,20 +21,25 @@ from numpy.typing import NDArray
 
 from ..._optional import require
 from ...control import Controls, DCMController, Stabilizer3D
-from ...control.actuation import ActuationLimits, actuation_limits, ankle_in_sole, braking_fallback, lever_arm
-from ...exceptions import NoSolutionFound
+from ...control.actuation import (
+    ActuationLimits,
+    actuation_limits,
+    ankle_in_sole,
+    lever_arm,
+    support_region,
+)
 from ...model import Contact
 from ..robot import SOLE_HALF_SIZES, Robot
 from .options import CONTROLLERS
 
 #: Point-mass stiffness bounds, as multiples of g (the paper's [0.1 g, 2 g]).
 LAMBDA_BOUNDS = (0.1, 2.0)
-#: CoP safety margin to the sole edges [m] (a CoP planned on the edge tips the foot).
-COP_MARGIN = 0.015
-#: Bound on the tangential / normal contact force the plan asks for [-].
+#: CoP margin to the edges of the actuation-derived region [m] (``Stabilizer3D(cop_margin=...)``).
+COP_MARGIN = 0.005
+#: Bound on the tangential / normal contact force the ankle region allows for [-].
 TANGENTIAL_RATIO = 0.15
-#: CoM height above the rest height that bounds the normal force [m].
-HEIGHT_ALLOWANCE = 0.05
+#: Friction coefficient given to the stabilizer: the circular cone inside the QP's 4-edge pyramid (0.7).
+PLAN_FRICTION = 0.7 / math.sqrt(2.0)
 #: Extra moment arm [m] of the leg joints for the leg line's motion away from its rest direction.
 ARM_ALLOWANCE = 0.02
 #: Leg joints whose torque bounds the stiffness.
@@ -46,14 +52,19 @@ class PlanningLimits(NamedTuple):
     """What the balance controller plans within.
 
     Attributes:
-        limits: CoP region, stiffness bounds and normal-force bound (:class:`ActuationLimits`).
+        limits: CoP region (before the margin), stiffness bounds and normal-force bound
+            (:class:`ActuationLimits`).
         point_mass_region: The full support polygon (what a point mass could use).
         ankle_torque_limits: Ankle torque limits used [N m].
+        max_height: Highest CoM height above the rest CoP the plan may use [m] (the legs' reach).
+        cop_margin: Margin the stabilizer keeps to the region's edges [m].
     """
 
     limits: ActuationLimits
     point_mass_region: Contact
     ankle_torque_limits: NDArray[np.float64]
+    max_height: float
+    cop_margin: float
 
 
 def joint_world_axis(robot: Robot, name: str) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -78,11 +89,15 @@ def planning_limits(
     stance: tuple[str, ...],
     torque_limits: NDArray[np.float64],
     target_height: float,
+    max_height: float,
     gravity: float,
     rest_cop: NDArray[np.float64] | None = None,
     cop_margin: float = COP_MARGIN,
 ) -> PlanningLimits:
     """CoP region and stiffness bounds from the robot's actuators at configuration ``q``.
+
+    The normal-force bound :math:`m \\lambda_{\\max} z_{\\max}` and the leg length of
+    the stiffness bound use ``max_height``, the highest CoM the plan may reach.
 
     Args:
         robot: Pinocchio robot.
@@ -90,9 +105,10 @@ def planning_limits(
         stance: Stance sole frames.
         torque_limits: Limit of each actuated dof [N m] (Pinocchio order).
         target_height: Rest CoM height above the soles [m].
+        max_height: Highest CoM height above the soles [m] (the legs' reach).
         gravity: :math:`g` [m s^-2].
         rest_cop: Rest CoP (None: the region's Chebyshev centre).
-        cop_margin: Margin to the sole edges [m].
+        cop_margin: Margin the stabilizer keeps to the region's edges [m].
     """
     pin = require("pinocchio")
     model, data = robot.model, robot.data
@@ -114,14 +130,11 @@ def planning_limits(
         soles.append(contact)
         ankles.append(ankle_in_sole(contact.position, contact.rotation, centre, axes, lims))
         ankle_limits.extend(lims)
-        foot = contact.position
         for joint in LEG_JOINTS:
             x, u = joint_world_axis(robot, side + joint)
-            arms.append(lever_arm(x, u, np.array([foot[0], foot[1], foot[2]]), com) + ARM_ALLOWANCE)
-            arm_limits.append(limit(side + joint) * (len(stance)))  # the legs share the load
+            arms.append(lever_arm(x, u, contact.position, com) + ARM_ALLOWANCE)
+            arm_limits.append(limit(side + joint) * len(stance))  # the legs share the load
     lo, hi = LAMBDA_BOUNDS
-    height = target_height + HEIGHT_ALLOWANCE
-    position = "centre" if rest_cop is None else rest_cop
     limits = actuation_limits(
         soles,
         ankles,
@@ -129,102 +142,84 @@ def planning_limits(
         lo * gravity,
         hi * gravity,
         target_height,
-        height,
+        max_height,
         gravity,
         leg_lever_arms=arms,
         leg_torque_limits=arm_limits,
-        cop_margin=cop_margin,
         tangential_ratio=TANGENTIAL_RATIO,
-        position=position,
-    )
-    from ...control.actuation import support_region
-
+        position="centre" if rest_cop is None else rest_cop,
+    )  # no margin here: the stabilizer keeps cop_margin to every edge of the region
     full = support_region(soles, limits.cop_region.position)
-    return PlanningLimits(limits, full, np.array(ankle_limits))
-
-
-class FallbackEvent(NamedTuple):
-    """One control cycle on the fallback action.
-
-    Attributes:
-        time: Time [s].
-        reason: Why (the stabilizer's message).
-    """
-
-    time: float
-    reason: str
+    return PlanningLimits(limits, full, np.array(ankle_limits), float(max_height), float(cop_margin))
 
 
 class BalanceController:
-    """vhip's Stabilizer3D or the DCM peer on the planning limits, with a braking fallback.
+    """vhip's Stabilizer3D or the DCM peer on the planning limits (module docstring).
 
     Args:
         kind: ``"vhip"`` or ``"dcm"``.
-        limits: The planning limits (:func:`planning_limits`).
+        planning: The planning limits (:func:`planning_limits`).
         target_height: Rest CoM height above the rest CoP [m].
         gravity: :math:`g` [m s^-2].
         mass: Robot mass [kg].
+
+    Attributes:
+        fallback_times: Times [s] of the cycles on the braking fallback (no capture plan).
+        fallback_reason: Why the first of them had no plan (None: none).
     """
 
-    def __init__(self, kind: str, limits: ActuationLimits, target_height: float, gravity: float, mass: float):
+    def __init__(self, kind: str, planning: PlanningLimits, target_height: float, gravity: float, mass: float):
+        limits = planning.limits
         self.kind = kind
         self.region = limits.cop_region
-        self.lambda_min, self.lambda_max = limits.lambda_min, limits.lambda_max
         self.target_height = target_height
-        self.gravity = gravity
-        self.mass = mass
         if kind == "vhip":
-            self.controller = Stabilizer3D(
+            self.controller: Stabilizer3D | DCMController = Stabilizer3D(
                 self.region,
                 target_height,
-                self.lambda_min,
-                self.lambda_max,
+                limits.lambda_min,
+                limits.lambda_max,
                 gravity=gravity,
-                cop_gain="adaptive",
+                cop_margin=planning.cop_margin,
+                friction=PLAN_FRICTION,
                 mass=mass,
+                max_height=planning.max_height,
+                fallback=True,
             )
         else:
             self.controller = DCMController(
                 self.region,
                 target_height,
-                self.lambda_min,
-                self.lambda_max,
+                limits.lambda_min,
+                limits.lambda_max,
                 gravity=gravity,
                 gain=DCM_GAIN,
+                cop_margin=planning.cop_margin,
                 mass=mass,
             )
-        self.fallbacks: list[FallbackEvent] = []
+        self.fallback_times: list[float] = []
+        self.fallback_reason: str | None = None
 
     def rest_point(self) -> NDArray[np.float64]:
         """CoM rest point [m]."""
         return self.region.position + np.array([0.0, 0.0, self.target_height])
 
     def compute(self, com: NDArray, comd: NDArray, t: float = math.nan) -> Controls:
-        """Controls for the measured CoM state; the braking fallback when no plan exists (logged)."""
-        try:
-            return self.controller.compute(com, comd)
-        except NoSolutionFound as exc:
-            reason = str(exc).split(":")[0]
-            self.fallbacks.append(FallbackEvent(t, reason))
-            return braking_fallback(
-                self.region,
-                com,
-                comd,
-                self.lambda_min,
-                self.lambda_max,
-                self.target_height,
-                self.gravity,
-                reason,
-                self.mass,
-            )
+        """Controls for the measured CoM state (the stabilizer's braking fallback when no plan exists)."""
+        controls = self.controller.compute(com, comd)
+        if controls.fallback is not None:
+            self.fallback_times.append(t)
+            if self.fallback_reason is None:
+                self.fallback_reason = str(controls.fallback).split(":")[0]
+        return controls
 
 
 __all__ = [
     "CONTROLLERS",
     "COP_MARGIN",
     "LAMBDA_BOUNDS",
+    "PLAN_FRICTION",
     "BalanceController",
-    "FallbackEvent",
     "PlanningLimits",
     "planning_limits",
     "sole_contact",

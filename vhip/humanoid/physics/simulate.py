@@ -29,7 +29,8 @@ from ..._progress import progress as progress_bar
 from ...model import DEFAULT_GRAVITY, integrate
 from .balance import BalanceController, planning_limits
 from .model import JOINT_DAMPING, TIMESTEP, PhysicsModel, build_model
-from .stance import Support, make_support, standing_pose
+from ..errors import IKError
+from .stance import REACH_MARGIN, Support, make_support, reach_height, standing_pose
 from .wbc import Targets, WholeBodyQP
 
 QP_PERIOD = 0.002
@@ -37,10 +38,13 @@ CONTROL_PERIOD = 0.01
 PUSH_DURATION = 0.01
 PUSH_TIME = 1.0
 DURATION = 4.0
-#: Rest CoM height above the floor [m] (knees bent 0.85 rad: higher, less knee torque, less room to rise).
-TARGET_HEIGHT = 0.85
+#: Rest CoM height above the soles [m]: the push-limit optimum of the actuation-limited plan (see HUMANOID_STATUS.md).
+TARGET_HEIGHT = 0.83
 #: Pelvis and chest roll of the one-foot pose [rad]: leaning over the stance leg unloads its hip roll.
 ONE_FOOT_ROLLS = (0.1, 0.3)
+#: Pelvis and chest forward pitch of the standing poses [rad]: leaning the trunk forward moves the
+#: hips back and the knees closer to the leg line, which unloads the knees (the hips take more).
+PITCHES = {"one": (0.0, 0.0), "two": (0.0, 0.0)}
 #: Rest: CoM within this distance [m] of the rest point, and speed below REST_SPEED [m/s].
 REST_DISTANCE = 0.01
 REST_SPEED = 0.02
@@ -64,7 +68,9 @@ class RunOptions:
         duration: Simulated time [s].
         target_height: Rest CoM height [m].
         record: Keep frames for a video or an HTML player.
-        cop_margin: CoP margin to the sole edges [m].
+        cop_margin: CoP margin to the CoP region's edges [m] (None: :data:`~.balance.COP_MARGIN`).
+        max_height: Highest CoM height of the plan above the soles [m] (None: the legs' reach
+            minus :data:`~.stance.REACH_MARGIN`).
     """
 
     support: str = "one"
@@ -76,6 +82,7 @@ class RunOptions:
     target_height: float = TARGET_HEIGHT
     record: bool = False
     cop_margin: float | None = None
+    max_height: float | None = None
 
 
 class Frame(NamedTuple):
@@ -111,45 +118,46 @@ class Setup:
 
 
 def setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
-    """Model, support, standing pose and planning limits of a run."""
+    """Model, support, standing pose, the legs' reach and the planning limits of a run."""
     if physics is None:
         physics = build_model(options.torque_limit)
     robot = physics.robot
     support = make_support(options.support)
     feet = np.mean([support.poses[s][0] for s in support.stance], axis=0)
-    com_guess = feet + np.array([0.0, 0.0, options.target_height])
     rolls = ONE_FOOT_ROLLS if options.support == "one" else (0.0, 0.0)
-    q = standing_pose(robot, support, com_guess, pelvis_roll=rolls[0], torso_roll=rolls[1])
+    lean = {
+        "pelvis_roll": rolls[0],
+        "torso_roll": rolls[1],
+        "pelvis_pitch": PITCHES[options.support][0],
+        "torso_pitch": PITCHES[options.support][1],
+    }
+    if options.max_height is None:
+        max_height = reach_height(robot, support, feet[:2], lean) - REACH_MARGIN
+    else:
+        max_height = options.max_height
+    if not max_height >= options.target_height:
+        raise IKError(
+            f"target height {options.target_height:g} m above the legs' reach {max_height:.3f} m "
+            "(minus the margin)"
+        )
     kwargs = {} if options.cop_margin is None else {"cop_margin": options.cop_margin}
-    rest_cop = feet if options.support == "two" else None
-    first = planning_limits(
-        robot,
-        q,
-        support.stance,
-        physics.torque_limits,
-        options.target_height,
-        DEFAULT_GRAVITY,
-        rest_cop,
-        **kwargs,
-    )
-    rest = first.limits.cop_region.position
-    q = standing_pose(
-        robot,
-        support,
-        rest + np.array([0.0, 0.0, options.target_height]),
-        pelvis_roll=rolls[0],
-        torso_roll=rolls[1],
-    )
-    limits = planning_limits(
-        robot,
-        q,
-        support.stance,
-        physics.torque_limits,
-        options.target_height,
-        DEFAULT_GRAVITY,
-        rest,
-        **kwargs,
-    )
+    rest = feet if options.support == "two" else None
+    limits = None
+    for _ in range(2):  # the rest CoP depends on the pose, the pose on the rest CoP: iterate once
+        com = (feet if rest is None else rest) + np.array([0.0, 0.0, options.target_height])
+        q = standing_pose(robot, support, com, **lean)
+        limits = planning_limits(
+            robot,
+            q,
+            support.stance,
+            physics.torque_limits,
+            options.target_height,
+            max_height,
+            DEFAULT_GRAVITY,
+            rest,
+            **kwargs,
+        )
+        rest = limits.limits.cop_region.position
     return Setup(physics, support, q, limits, options)
 
 
@@ -172,8 +180,17 @@ def point_mass_plan(
     return out
 
 
-def run(options: RunOptions, progress: bool | None = None, prepared: Setup | None = None) -> RunResult:
-    """Simulate one run (module docstring); a fall ends the run early and is a result, not an error."""
+def run(
+    options: RunOptions,
+    progress: bool | None = None,
+    prepared: Setup | None = None,
+    trace: list[dict[str, Any]] | None = None,
+) -> RunResult:
+    """Simulate one run (module docstring); a fall ends the run early and is a result, not an error.
+
+    ``trace``: a list that receives one dict per balance cycle (time, CoM state, plan, controls, the
+    QP's CoM acceleration), for diagnosis.
+    """
     mujoco = require("mujoco")
     ready = prepared if prepared is not None else setup(options)
     physics, support, q0 = ready.physics, ready.support, ready.q0
@@ -182,8 +199,8 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
     d = mujoco.MjData(m)
     physics.state.to_mujoco(q0, np.zeros(robot.model.nv), d.qpos, d.qvel)
     mujoco.mj_forward(m, d)
-    balance = BalanceController(options.controller, ready.limits.limits, options.target_height, g, robot.mass)
-    planner = BalanceController(options.controller, ready.limits.limits, options.target_height, g, robot.mass)
+    balance = BalanceController(options.controller, ready.limits, options.target_height, g, robot.mass)
+    planner = BalanceController(options.controller, ready.limits, options.target_height, g, robot.mass)
     qp = WholeBodyQP(robot, physics.torque_limits, JOINT_DAMPING, (0.11, 0.045))
     pelvis = m.body("PELVIS_S").id
     sole_ids = {name: m.geom(name).id for name in ("r_sole", "l_sole")}
@@ -206,6 +223,7 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
     plan: NDArray | None = None
     plan_start = 0
     fell_at: float | None = None
+    ground = float(balance.region.position[2])
     balance.compute(balance.rest_point(), np.zeros(3))  # load the compiled solver before timing
     wall = time.perf_counter()
     for k in progress_bar(range(steps), total=steps, desc="physics", enabled=progress):
@@ -228,16 +246,36 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
             (push_start < 0 and k == 0) or (push_start >= 0 and k == push_start + push_steps)
         ):
             plan_start = k
+            if push_start >= 0:
+                rec.push_velocity = (state.com_velocity - velocity_before).tolist()
             plan = point_mass_plan(
                 planner, state.com, state.com_velocity, (steps - k) // control_every + 1, g
             )
+        if k == push_start:
+            velocity_before = state.com_velocity.copy()
         d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0
         if k == 0:
             initial_soles = {name: d.geom_xpos[i].copy() for name, i in sole_ids.items()}
-        if k % control_every == 0 and plan is not None:
-            rec.deviation = max(
-                rec.deviation, float(np.linalg.norm(state.com - plan[(k - plan_start) // control_every]))
+        if trace is not None and k % control_every == 0:
+            trace.append(
+                {
+                    "t": t,
+                    "com": state.com.copy(),
+                    "comd": state.com_velocity.copy(),
+                    "plan": None if plan is None else plan[(k - plan_start) // control_every].copy(),
+                    "cop": np.array(controls.cop),
+                    "lambda": controls.lambda_i,
+                    "fallback": controls.fallback is not None,
+                    "com_acc_target": com_acc.copy(),
+                    "com_acc_qp": result.com_acceleration.copy(),
+                    "tau_ratio": float(np.max(np.abs(tau) / physics.torque_limits)),
+                }
             )
+        if k % control_every == 0 and plan is not None:
+            ref = plan[(k - plan_start) // control_every]
+            rec.deviation = max(rec.deviation, float(np.linalg.norm(state.com - ref)))
+            rec.com_height_max = max(rec.com_height_max, float(state.com[2] - ground))
+            rec.plan_height_max = max(rec.plan_height_max, float(ref[2] - ground))
         rec.step(d, m, physics, support, sole_ids, initial_soles, pelvis)
         if k % record_every == 0 and options.record:
             ref = (
@@ -265,6 +303,9 @@ class _Recorder:
         self.stabilizer_times: list[float] = []
         self.qp_failures = 0
         self.deviation = 0.0
+        self.push_velocity: list[float] | None = None
+        self.com_height_max = 0.0
+        self.plan_height_max = 0.0
         self.torque_ratio = 0.0
         self.slip = 0.0
         self.sole_tilt = 0.0
@@ -328,6 +369,7 @@ class _Recorder:
             "controller": options.controller,
             "push": list(options.push) if options.push else None,
             "push_time": options.push_time if options.push else None,
+            "push_velocity_measured": self.push_velocity,
             "torque_limit": float(physics.torque_limits.max()),
             "duration": simulated,
             "fell": fell,
@@ -343,8 +385,9 @@ class _Recorder:
             "real_time_factor": simulated / elapsed,
             "self_collision": self.self_collision,
             "self_collision_pairs": sorted(["/".join(p) for p in self.collision_pairs]),
-            "fallback_cycles": len(balance.fallbacks),
-            "fallback_first_time": balance.fallbacks[0].time if balance.fallbacks else None,
+            "fallback_cycles": len(balance.fallback_times),
+            "fallback_first_time": balance.fallback_times[0] if balance.fallback_times else None,
+            "fallback_reason": balance.fallback_reason,
             "qp_failures": self.qp_failures,
             "stabilizer_solve_time_mean": float(stab.mean()) if stab.size else None,
             "stabilizer_solve_time_max": float(stab.max()) if stab.size else None,
@@ -355,6 +398,10 @@ class _Recorder:
             "cop_region": limits.cop_region.world_vertices.round(5).tolist(),
             "rest_cop": limits.cop_region.position.round(5).tolist(),
             "target_height": options.target_height,
+            "max_height": ready.limits.max_height,
+            "cop_margin": ready.limits.cop_margin,
+            "com_height_max": self.com_height_max,
+            "plan_height_max": self.plan_height_max,
             "mass": physics.robot.mass,
         }
 

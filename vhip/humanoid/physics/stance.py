@@ -25,6 +25,10 @@ from .options import SUPPORTS
 FEET_SEPARATION = 0.19
 #: Height of the lifted sole above the floor [m].
 LIFT_HEIGHT = 0.05
+#: Stance knee angle [rad] counted as "nearly straight" for the legs' reach (0: fully straight, singular).
+KNEE_NEARLY_STRAIGHT = 0.25
+#: Margin [m] between the legs' reach and the highest CoM the plan may use.
+REACH_MARGIN = 0.01
 
 
 class Support(NamedTuple):
@@ -60,6 +64,12 @@ def roll(angle: float) -> NDArray[np.float64]:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
+def pitch(angle: float) -> NDArray[np.float64]:
+    """Rotation about the y-axis by ``angle`` [rad] (positive: leaning forward)."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
 def standing_pose(
     robot: Robot,
     support: Support,
@@ -68,10 +78,13 @@ def standing_pose(
     iterations: int = 300,
     pelvis_roll: float = 0.0,
     torso_roll: float = 0.0,
+    pelvis_pitch: float = 0.0,
+    torso_pitch: float = 0.0,
 ) -> NDArray[np.float64]:
     """Configuration with the soles at their poses and the CoM at ``com_target`` [m] (pink IK).
 
     ``pelvis_roll`` and ``torso_roll`` [rad] lean the pelvis and the chest
+    sideways, ``pelvis_pitch`` and ``torso_pitch`` [rad] forward
     (positive: towards the left); on one foot, leaning the body over the
     stance leg unloads its hip-roll joint.
 
@@ -92,9 +105,9 @@ def standing_pose(
         task = pink.FrameTask(frame, position_cost=100.0, orientation_cost=100.0)
         task.set_target(pin.SE3(R, p))
         tasks.append(task)
-    for frame, angle in (("PELVIS_S", pelvis_roll), ("WAIST_R_S", torso_roll)):
+    for frame, angle, tip in (("PELVIS_S", pelvis_roll, pelvis_pitch), ("WAIST_R_S", torso_roll, torso_pitch)):
         task = pink.FrameTask(frame, position_cost=0.0, orientation_cost=[10.0, 10.0, 1.0])
-        task.set_target(pin.SE3(roll(angle), np.zeros(3)))
+        task.set_target(pin.SE3(pitch(tip) @ roll(angle), np.zeros(3)))
         tasks.append(task)
     posture = pink.PostureTask(cost=1.0)
     posture.cost = 1e-2 * posture_costs(robot.model)
@@ -117,4 +130,61 @@ def standing_pose(
     return np.array(q)
 
 
-__all__ = ["FEET_SEPARATION", "LIFT_HEIGHT", "SUPPORTS", "Support", "make_support", "standing_pose"]
+def stance_knee_angle(robot: Robot, support: Support, q: NDArray[np.float64]) -> float:
+    """Smallest knee angle [rad] of the stance legs at ``q`` (0: straight)."""
+    model = robot.model
+    return min(
+        float(q[model.joints[model.getJointId(sole[0].upper() + "_KNEE")].idx_q]) for sole in support.stance
+    )
+
+
+def reach_height(
+    robot: Robot,
+    support: Support,
+    com_xy: NDArray[np.float64],
+    lean: dict[str, float] | None = None,
+    knee: float = KNEE_NEARLY_STRAIGHT,
+    bounds: tuple[float, float] = (0.6, 1.0),
+    tolerance: float = 5e-4,
+) -> float:
+    """The legs' reach: CoM height [m] above the stance soles of the standing pose whose stance knee is ``knee``.
+
+    Bisection on the CoM height of :func:`standing_pose` (same soles, same ``lean``: its keyword arguments,
+    CoM above ``com_xy``): the highest height whose pose exists with every
+    stance knee bent at least ``knee`` [rad]. The knee straightens as the CoM
+    rises, so the test is monotone.
+    """
+    base = float(np.mean([support.poses[s][0][2] for s in support.stance]))
+
+    def reachable(height: float) -> bool:
+        target = np.array([com_xy[0], com_xy[1], base + height])
+        try:
+            q = standing_pose(robot, support, target, **(lean or {}))
+        except IKError:
+            return False
+        return stance_knee_angle(robot, support, q) >= knee
+
+    lo, hi = bounds
+    if not reachable(lo):
+        raise IKError(f"no standing pose with the knee bent {knee:g} rad at {lo:g} m")
+    while hi - lo > tolerance:
+        mid = 0.5 * (lo + hi)
+        if reachable(mid):
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+__all__ = [
+    "FEET_SEPARATION",
+    "KNEE_NEARLY_STRAIGHT",
+    "LIFT_HEIGHT",
+    "REACH_MARGIN",
+    "SUPPORTS",
+    "Support",
+    "make_support",
+    "reach_height",
+    "stance_knee_angle",
+    "standing_pose",
+]

@@ -16,10 +16,12 @@ from __future__ import annotations
 import json
 import math
 import os
+from dataclasses import replace
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ...control import DCMController, Stabilizer3D
 from ...exceptions import NoSolutionFound
@@ -43,13 +45,24 @@ UPPER = 1.2
 
 
 class Cell(NamedTuple):
-    """One cell of the table: largest push recovered [m/s] and the run at that push."""
+    """One cell of the table.
+
+    Attributes:
+        support, direction, controller: The cell.
+        limit: Largest push the robot recovers from [m/s].
+        point_mass: Largest push the paper's point mass recovers from [m/s] (full sole, [0.1 g, 2 g],
+            no height limit, no CoP margin).
+        plan: Largest push the same controller recovers from on the exact pendulum within the robot's
+            planning limits (CoP region, stiffness bounds, reach, margin) [m/s].
+        metrics: The robot's run at ``limit`` (None if no push was recovered).
+    """
 
     support: str
     direction: str
     controller: str
     limit: float
     point_mass: float
+    plan: float
     metrics: dict[str, Any] | None
 
 
@@ -77,6 +90,31 @@ def recovered(m: dict[str, Any]) -> bool:
     )
 
 
+def pendulum_recovers(controller: Any, rest: NDArray, velocity: tuple[float, float], duration: float = 4.0) -> bool:
+    """Whether the exact pendulum under ``controller`` (10 ms cycles) comes to rest after the push."""
+    gravity = controller.gravity
+    c, v = rest.copy(), np.array([velocity[0], velocity[1], 0.0])
+    for _ in range(int(duration / 0.01)):
+        try:
+            controls = controller.compute(c, v)
+        except NoSolutionFound:
+            return False
+        if controls.fallback is not None:
+            return False  # no capture plan: the point mass counts as fallen
+        c, v = integrate(c, v, controls.cop, controls.lambda_i, 0.01, gravity)
+        if c[2] - rest[2] < -0.3:
+            return False
+    return bool(np.linalg.norm(c - rest) < 0.01 and np.linalg.norm(v) < 0.02)
+
+
+def point_mass_controller(kind: str, region: Any, height: float, gravity: float = DEFAULT_GRAVITY) -> Any:
+    """The paper's point mass: full support polygon, [0.1 g, 2 g], no height limit, no CoP margin."""
+    lo, hi = 0.1 * gravity, 2.0 * gravity
+    if kind == "vhip":
+        return Stabilizer3D(region, height, lo, hi, gravity=gravity, cop_gain="adaptive", cop_margin=0.0)
+    return DCMController(region, height, lo, hi, gravity=gravity, cop_margin=0.0)
+
+
 def point_mass_recovers(
     kind: str,
     region: Any,
@@ -85,41 +123,28 @@ def point_mass_recovers(
     gravity: float = DEFAULT_GRAVITY,
     duration: float = 4.0,
 ) -> bool:
-    """Whether the point mass (exact pendulum, 10 ms cycles) comes to rest after the push."""
-    lo, hi = 0.1 * gravity, 2.0 * gravity
-    if kind == "vhip":
-        controller = Stabilizer3D(region, height, lo, hi, gravity=gravity, cop_gain="adaptive")
-    else:
-        controller = DCMController(region, height, lo, hi, gravity=gravity)
+    """Whether the paper's point mass (:func:`point_mass_controller`) comes to rest after the push."""
     rest = region.position + np.array([0.0, 0.0, height])
-    c, v = rest.copy(), np.array([velocity[0], velocity[1], 0.0])
-    for _ in range(int(duration / 0.01)):
-        try:
-            controls = controller.compute(c, v)
-        except NoSolutionFound:
-            return False
-        c, v = integrate(c, v, controls.cop, controls.lambda_i, 0.01, gravity)
-        if c[2] - region.position[2] < 0.3:
-            return False
-    return bool(np.linalg.norm(c - rest) < 0.01 and np.linalg.norm(v) < 0.02)
+    return pendulum_recovers(point_mass_controller(kind, region, height, gravity), rest, velocity, duration)
 
 
 def robot_limit(
     prepared: Any, controller: str, unit: tuple[float, float], torque_limit: float | None, iterations: int
 ) -> tuple[float, dict[str, Any] | None]:
     """Largest push [m/s] along ``unit`` the robot recovers from, and the metrics of that run."""
-    from .simulate import RunOptions, run
+    from .simulate import run
 
     runs: dict[float, dict[str, Any]] = {}
 
     def success(speed: float) -> bool:
-        options = RunOptions(
-            support=prepared.options.support,
+        options = replace(
+            prepared.options,
             controller=controller,
             push_time=PUSH_TIME,
             push=(speed * unit[0], speed * unit[1]),
             duration=PUSH_TIME + RECOVERY_TIME,
             torque_limit=torque_limit,
+            record=False,
         )
         runs[speed] = run(options, progress=False, prepared=prepared).metrics
         return recovered(runs[speed])
@@ -129,10 +154,22 @@ def robot_limit(
 
 
 def point_mass_limit(controller: str, region: Any, height: float, unit: tuple[float, float]) -> float:
-    """Largest push [m/s] along ``unit`` the point mass recovers from (to 3 / 2^8 m/s)."""
+    """Largest push [m/s] along ``unit`` the paper's point mass recovers from (to 3 / 2^8 m/s)."""
     return bisect(
         lambda s: point_mass_recovers(controller, region, height, (s * unit[0], s * unit[1])), 3.0, 8
     )
+
+
+def plan_limit(prepared: Any, controller: str, unit: tuple[float, float]) -> float:
+    """Largest push [m/s] along ``unit`` the controller recovers from on the exact pendulum within the
+    robot's planning limits (what the plan allows; the robot then has to track it)."""
+    from .balance import BalanceController
+
+    balance = BalanceController(
+        controller, prepared.limits, prepared.options.target_height, prepared.gravity, prepared.physics.robot.mass
+    )
+    rest = balance.rest_point()
+    return bisect(lambda s: pendulum_recovers(balance.controller, rest, (s * unit[0], s * unit[1])), 3.0, 8)
 
 
 def study(
@@ -142,8 +179,14 @@ def study(
     supports: tuple[str, ...] = ("one", "two"),
     controllers: tuple[str, ...] = ("vhip", "dcm"),
     log: Callable[[str], None] = print,
+    directions: tuple[str, ...] | None = None,
+    **options: Any,
 ) -> list[Cell]:
-    """Run the bisections (``quick``: 4 iterations instead of 6); returns the table's cells."""
+    """Run the bisections (``quick``: 4 iterations instead of 6); returns the table's cells.
+
+    ``directions`` restricts the directions (None: all of :data:`DIRECTIONS`); other keywords
+    are :class:`~vhip.humanoid.physics.simulate.RunOptions` fields (e.g. ``target_height``).
+    """
     from .model import build_model
     from .simulate import RunOptions, setup
 
@@ -151,17 +194,20 @@ def study(
     physics = build_model(torque_limit)
     cells = []
     for support in supports:
-        prepared = setup(RunOptions(support=support), physics)
+        prepared = setup(RunOptions(support=support, torque_limit=torque_limit, **options), physics)
         region = prepared.limits.point_mass_region
         height = prepared.options.target_height
         for direction, unit in DIRECTIONS[support].items():
+            if directions is not None and direction not in directions:
+                continue
             for controller in controllers:
                 limit, metrics = robot_limit(prepared, controller, unit, torque_limit, iterations)
                 pm = point_mass_limit(controller, region, height, unit)
-                cell = Cell(support, direction, controller, limit, pm, metrics)
+                pl = plan_limit(prepared, controller, unit)
+                cell = Cell(support, direction, controller, limit, pm, pl, metrics)
                 log(
                     f"{support} foot, {direction:8s} {controller:4s}: robot {limit:.3f} m/s, "
-                    f"point mass {pm:.3f} m/s"
+                    f"plan {pl:.3f} m/s, point mass {pm:.3f} m/s"
                 )
                 cells.append(cell)
     return cells

@@ -52,7 +52,7 @@ class Weights:
     """Task weights (dimensionless, per squared task unit) and PD gains [s^-2], [s^-1]."""
 
     contact: float = 1e4
-    com: float = 1e2
+    com: float = 1e4
     angular_momentum: float = 1.0
     swing: float = 50.0
     pelvis: float = 20.0
