@@ -173,10 +173,14 @@ def point_mass_plan(
     out = np.zeros((steps + 1, 3))
     c, v = com.copy(), comd.copy()
     out[0] = c
+    ground = float(controller.region.position[2])
     for k in range(steps):
         controls = controller.compute(c, v)
         c, v = integrate(c, v, controls.cop, controls.lambda_i, CONTROL_PERIOD, gravity)
         out[k + 1] = c
+        if c[2] - ground < FALL_HEIGHT or np.linalg.norm(c - com) > 1.0:  # it fell: keep its last point
+            out[k + 2 :] = c
+            break
     return out
 
 
@@ -248,9 +252,11 @@ def run(
             plan_start = k
             if push_start >= 0:
                 rec.push_velocity = (state.com_velocity - velocity_before).tolist()
+            planning = time.perf_counter()
             plan = point_mass_plan(
                 planner, state.com, state.com_velocity, (steps - k) // control_every + 1, g
             )
+            wall += time.perf_counter() - planning  # the plan is a metric, not part of the control loop
         if k == push_start:
             velocity_before = state.com_velocity.copy()
         d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0
