@@ -2,7 +2,8 @@ r"""Kinematic push recovery of JVRC-1: the point-mass stabilizer tracked by whol
 
 Every control cycle, :class:`vhip.control.Stabilizer3D` computes the CoP
 :math:`\mathbf{r}` and the leg stiffness :math:`\lambda` of the
-variable-height inverted pendulum. The pendulum is integrated exactly
+variable-height inverted pendulum, its CoM height bounded by JVRC-1's reach on the
+foothold (``max_height``, :func:`foothold_reach`). The pendulum is integrated exactly
 (:func:`vhip.model.integrate`) over short IK sub-steps and, at each of them,
 the whole-body IK of :mod:`vhip.humanoid.ik` makes the robot track it (CoM,
 stance sole on the foothold, free foot, upright pelvis and chest, posture).
@@ -11,6 +12,7 @@ No dynamics here: :mod:`vhip.humanoid.physics` closes the loop in MuJoCo.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -32,6 +34,8 @@ CONTROL_PERIOD = 0.03
 IK_SUBSTEPS = 6
 #: Default simulated duration [s] (the CoM comes to rest after about 2.5 s).
 DURATION = 3.0
+#: Leans of the pose whose reach bounds the plan's CoM height (those of the physics one-foot pose).
+ONE_FOOT_LEAN = {"pelvis_roll": 0.1, "torso_roll": 0.3}
 #: Distance of the pendulum's CoM to its rest point counted as rest [m].
 REST_DISTANCE = 2e-3
 
@@ -74,6 +78,26 @@ def sole_errors(robot: Robot, q: NDArray, contact: Contact) -> tuple[float, floa
     return float(np.linalg.norm(p - contact.position)), float(angle)
 
 
+def foothold_reach(robot: Robot, contact: Contact, com: NDArray[np.float64]) -> tuple[float, float]:
+    r"""JVRC-1's reach on the scenario's foothold: ``(leg, max_height)`` [m].
+
+    ``leg``: the legs' reach :math:`L` on flat ground, the CoM height above the sole with the stance
+    knee bent :data:`~.physics.stance.KNEE_NEARLY_STRAIGHT`, minus
+    :data:`~.physics.stance.REACH_MARGIN` (:func:`~.physics.stance.one_foot_reach`; the CoM is then
+    right above the sole, so :math:`L` is a CoM-sole distance). ``max_height``: the same distance
+    from the contact point at the horizontal position of ``com``, as :math:`\bar{z}` above the
+    tilted contact (Eq. 7, how ``max_height`` is measured):
+    :math:`\bar{z}(\mathbf{c}_{xy}, \sqrt{L^2 - d^2})` with :math:`d` the horizontal distance.
+    """
+    from .physics.stance import one_foot_reach
+
+    leg = one_foot_reach(robot, ONE_FOOT_LEAN)
+    offset = np.asarray(com[:2], dtype=float) - contact.position[:2]
+    height = math.sqrt(max(leg**2 - float(offset @ offset), 0.0))
+    top = np.array([com[0], com[1], contact.position[2] + height])
+    return leg, contact.height_above(top)
+
+
 def track(
     duration: float = DURATION,
     control_period: float = CONTROL_PERIOD,
@@ -103,7 +127,10 @@ def track(
     scenario, tasks, free_offset = build_scenario(robot, target_height=target_height)
     contact = scenario.contact
     lmin, lmax = scenario.lambda_bounds
-    stabilizer = Stabilizer3D(contact, scenario.target_height, lmin, lmax, gravity=scenario.gravity)
+    leg_reach, max_height = foothold_reach(robot, contact, scenario.com)
+    stabilizer = Stabilizer3D(
+        contact, scenario.target_height, lmin, lmax, gravity=scenario.gravity, max_height=max_height
+    )
     cycles = max(1, round(duration / control_period))
     h = control_period / substeps
     free_height = contact.position[2] + FREE_FOOT_HEIGHT
@@ -163,6 +190,8 @@ def track(
         "ik_period": h,
         "ik_steps": n,
         "target_height": scenario.target_height,
+        "max_height": max_height,
+        "leg_reach": leg_reach,
         "initial_com": scenario.com.tolist(),
         "initial_com_velocity": scenario.comd.tolist(),
         "initial_speed": float(np.linalg.norm(scenario.comd)),

@@ -1,14 +1,14 @@
 r"""The paper's push-recovery scenario adapted to JVRC-1, with its initial whole-body pose.
 
 :func:`vhip.scenarios.push_recovery` (tilted foothold, initial CoM speed about
-1.4 m/s) with the JVRC sole polygon and a target height :data:`TARGET_HEIGHT`
-of 0.75 m above the contact point. The CoM then rises to 0.86 m and the
-pendulum's leg (foothold to CoM) stretches to 0.865 m, within reach of JVRC-1
-(CoM 0.88 m above the sole with straight legs). The paper's 0.8 m (HRP-4)
-would stretch that leg to 0.94 m: the IK still tracks it, but only by
-throwing the arms up. The pendulum's initial CoM is the robot's CoM in its
-initial pose, solved by IK so that the stance sole lies on the contact and
-the CoM is at the scenario's start point.
+1.4 m/s) with the JVRC sole polygon and the paper's target height
+:data:`TARGET_HEIGHT` of 0.8 m above the contact point. The kinematic demo
+bounds the plan's CoM height by JVRC-1's reach (``Stabilizer3D(max_height=...)``,
+:func:`vhip.humanoid.physics.stance.one_foot_reach`: 0.884 m, the CoM height
+above the sole with the stance knee bent 0.25 rad, minus 1 cm). The
+pendulum's initial CoM is the robot's CoM in its initial pose, solved by IK so
+that the stance sole lies on the contact and the CoM is at the scenario's
+start point.
 """
 
 from __future__ import annotations
@@ -27,7 +27,7 @@ from .ik import STANCE_SOLE, IKTasks, rotz
 from .robot import SOLE_HALF_SIZES, Robot
 
 #: Stationary CoM height above the contact point [m] (see the module docstring).
-TARGET_HEIGHT = 0.75
+TARGET_HEIGHT = 0.8
 #: Height of the free sole above the contact point [m].
 FREE_FOOT_HEIGHT = 0.08
 #: Free sole offset from the CoM in the heading frame [m]: under the left hip.

@@ -176,6 +176,13 @@ def reach_height(
     return lo
 
 
+def one_foot_reach(robot: Robot, lean: dict[str, float] | None = None) -> float:
+    """JVRC-1's reach on one foot [m]: :func:`reach_height` of the right sole on flat ground, minus
+    :data:`REACH_MARGIN` (the ``max_height`` the plans use)."""
+    support = make_support("one")
+    return reach_height(robot, support, support.poses["r_sole"][0][:2], lean) - REACH_MARGIN
+
+
 __all__ = [
     "FEET_SEPARATION",
     "KNEE_NEARLY_STRAIGHT",
@@ -184,6 +191,7 @@ __all__ = [
     "SUPPORTS",
     "Support",
     "make_support",
+    "one_foot_reach",
     "reach_height",
     "stance_knee_angle",
     "standing_pose",
