@@ -46,11 +46,8 @@ def physics_options(args: argparse.Namespace) -> Any:
     torque = getattr(args, "torque_limit", None)
     if torque is not None and not (math.isfinite(torque) and 0.0 < torque <= MAX_TORQUE):
         raise bad_option("--torque-limit", torque, f"must be a torque in (0, {MAX_TORQUE:g}] N m")
-    if scenario == "tilted":
-        raise HumanoidOptionError(
-            "--scenario tilted: the tilted foothold is not available under physics yet "
-            "(see HUMANOID_STATUS.md)"
-        )
+    if scenario == "tilted" and push is not None:
+        raise HumanoidOptionError("--scenario tilted: the scenario sets its own initial velocity (no --push)")
     check_paths(
         video=(args.video, (".mp4", ".gif")),
         html=(args.html, (".html", ".htm")),
@@ -65,6 +62,7 @@ def physics_options(args: argparse.Namespace) -> Any:
         controller=controller,
         duration=duration,
         record=record,
+        scenario=scenario,
     )
 
 

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -27,7 +27,8 @@ from numpy.typing import NDArray
 from ..._optional import require
 from ..._progress import progress as progress_bar
 from ...model import DEFAULT_GRAVITY, integrate
-from .balance import BalanceController, planning_limits
+from ...control.actuation import ActuationLimits
+from .balance import LAMBDA_BOUNDS, BalanceController, PlanningLimits, planning_limits
 from .model import JOINT_DAMPING, TIMESTEP, PhysicsModel, build_model
 from ..errors import IKError
 from .stance import REACH_MARGIN, Support, make_support, reach_height, standing_pose
@@ -71,6 +72,11 @@ class RunOptions:
         cop_margin: CoP margin to the CoP region's edges [m] (None: :data:`~.balance.COP_MARGIN`).
         max_height: Highest CoM height of the plan above the soles [m] (None: the legs' reach
             minus :data:`~.stance.REACH_MARGIN`).
+        plan_limits: ``"actuation"``: the CoP region and stiffness bounds derived from the
+            torque limits (:func:`~.balance.planning_limits`); ``"sole"``: the paper's point-mass
+            limits (the whole sole, [0.1 g, 2 g]), the QP then finds what the torques allow.
+        scenario: ``"flat"``, or ``"tilted"``: the paper's push-recovery scenario
+            (:func:`tilted_setup`; ``support``, ``push`` and ``target_height`` are then ignored).
     """
 
     support: str = "one"
@@ -83,6 +89,8 @@ class RunOptions:
     record: bool = False
     cop_margin: float | None = None
     max_height: float | None = None
+    scenario: str = "flat"
+    plan_limits: str = "actuation"
 
 
 class Frame(NamedTuple):
@@ -115,10 +123,13 @@ class Setup:
     limits: Any
     options: RunOptions
     gravity: float = DEFAULT_GRAVITY
+    v0: NDArray[np.float64] | None = None
 
 
 def setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
     """Model, support, standing pose, the legs' reach and the planning limits of a run."""
+    if options.scenario == "tilted":
+        return tilted_setup(options, physics)
     if physics is None:
         physics = build_model(options.torque_limit)
     robot = physics.robot
@@ -158,7 +169,101 @@ def setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
             **kwargs,
         )
         rest = limits.limits.cop_region.position
+    if options.plan_limits == "sole":
+        limits = sole_limits(limits, DEFAULT_GRAVITY)
     return Setup(physics, support, q, limits, options)
+
+
+def sole_limits(limits: PlanningLimits, gravity: float) -> PlanningLimits:
+    """The paper's point-mass limits in place of the actuation-derived ones (same reach and margin)."""
+    lo, hi = (x * gravity for x in LAMBDA_BOUNDS)
+    actuation = ActuationLimits(limits.point_mass_region, lo, hi, math.inf, 0.0)
+    return limits._replace(limits=actuation)
+
+
+#: Height [m] the tilted scenario is lifted by, so that the tilted foothold clears the floor.
+TILTED_LIFT = 0.15
+
+
+class Foothold(NamedTuple):
+    """A tilted contact surface: position [m], rotation, half sizes [m] (of the sole it holds)."""
+
+    position: NDArray[np.float64]
+    rotation: NDArray[np.float64]
+    half_sizes: tuple[float, float]
+
+
+def contact_velocity(robot: Any, q: NDArray, sole: str, com_velocity: NDArray) -> NDArray[np.float64]:
+    """Smallest joint-space velocity with the sole at rest and the CoM at ``com_velocity`` [m/s]."""
+    pin = require("pinocchio")
+    model, data = robot.model, robot.data
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    J_sole = pin.getFrameJacobian(model, data, model.getFrameId(sole), pin.LOCAL_WORLD_ALIGNED)
+    J_com = pin.jacobianCenterOfMass(model, data, q)
+    A = np.vstack([J_sole, J_com])
+    b = np.concatenate([np.zeros(6), com_velocity])
+    return np.linalg.lstsq(A, b, rcond=None)[0]
+
+
+def tilted_setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
+    """The paper's push-recovery scenario under physics (:func:`vhip.scenarios.push_recovery`).
+
+    The right sole on the foothold rolled and pitched -0.3 rad and yawed 0.8 rad,
+    0.35 m from the CoM, which starts 0.8 m high at 1.3 e_x + 0.2 e_y + 0.5 e_z m/s
+    (frame of Fig. 1, about 1.4 m/s), the left foot lifted. The whole scene is
+    lifted :data:`TILTED_LIFT` so that the foothold box clears the floor. The
+    initial pose is the kinematic demo's (:func:`vhip.humanoid.scenario.build_scenario`),
+    the initial velocity the smallest joint velocity with the stance sole at rest
+    and the CoM at that velocity (:func:`contact_velocity`). The plan's
+    ``max_height`` is JVRC-1's reach on the foothold
+    (:func:`vhip.humanoid.kinematic.foothold_reach`).
+    """
+    from ...model import Contact
+    from ..ik import STANCE_SOLE
+    from ..kinematic import foothold_reach
+    from ..robot import SOLE_HALF_SIZES
+    from ..scenario import build_scenario
+
+    robot = physics.robot if physics is not None else None
+    if robot is None:
+        from ..robot import load_robot
+        from .model import ARMATURE
+
+        robot = load_robot(armature=ARMATURE)
+    scenario, _tasks, _offset = build_scenario(robot)
+    lift = np.array([0.0, 0.0, TILTED_LIFT])
+    base = scenario.contact
+    contact = Contact(base.position + lift, base.rotation, half_sizes=SOLE_HALF_SIZES)
+    if physics is None or not physics.foothold:
+        physics = build_model(
+            options.torque_limit, robot, Foothold(contact.position, contact.rotation, SOLE_HALF_SIZES)
+        )
+    q0 = scenario.q0.copy()
+    q0[2] += TILTED_LIFT
+    free = "l_sole" if STANCE_SOLE == "r_sole" else "r_sole"
+    poses = {STANCE_SOLE: (contact.position, contact.rotation), free: robot.frame_pose(q0, free)}
+    support = Support("tilted", (STANCE_SOLE,), (free,), poses)
+    com0 = robot.com(q0)
+    _leg, max_height = foothold_reach(robot, contact, com0)
+    if options.max_height is not None:
+        max_height = options.max_height
+    limits = planning_limits(
+        robot,
+        q0,
+        support.stance,
+        physics.torque_limits,
+        scenario.target_height,
+        max_height,
+        DEFAULT_GRAVITY,
+        contact.position,
+        **({} if options.cop_margin is None else {"cop_margin": options.cop_margin}),
+    )
+    if options.plan_limits == "sole":
+        limits = sole_limits(limits, DEFAULT_GRAVITY)
+    v0 = contact_velocity(robot, q0, STANCE_SOLE, scenario.comd)
+    ready = replace(options, support="one", push=None, target_height=scenario.target_height)
+    return Setup(physics, support, q0, limits, ready, DEFAULT_GRAVITY, v0)
 
 
 def tilt(R: NDArray[np.float64]) -> float:
@@ -197,11 +302,14 @@ def run(
     """
     mujoco = require("mujoco")
     ready = prepared if prepared is not None else setup(options)
+    if ready.options.scenario == "tilted":
+        options = replace(options, support="one", push=None, target_height=ready.options.target_height)
     physics, support, q0 = ready.physics, ready.support, ready.q0
     robot, m = physics.robot, physics.model
     g = ready.gravity
     d = mujoco.MjData(m)
-    physics.state.to_mujoco(q0, np.zeros(robot.model.nv), d.qpos, d.qvel)
+    v0 = ready.v0 if ready.v0 is not None else np.zeros(robot.model.nv)
+    physics.state.to_mujoco(q0, v0, d.qpos, d.qvel)
     mujoco.mj_forward(m, d)
     balance = BalanceController(options.controller, ready.limits, options.target_height, g, robot.mass)
     planner = BalanceController(options.controller, ready.limits, options.target_height, g, robot.mass)
@@ -261,7 +369,9 @@ def run(
             velocity_before = state.com_velocity.copy()
         d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0
         if k == 0:
-            initial_soles = {name: d.geom_xpos[i].copy() for name, i in sole_ids.items()}
+            initial_soles = {
+                name: (d.geom_xpos[i].copy(), d.geom_xmat[i].reshape(3, 3).copy()) for name, i in sole_ids.items()
+            }
         if trace is not None and k % control_every == 0:
             trace.append(
                 {
@@ -337,8 +447,11 @@ class _Recorder:
         self.sole_tilt = 0.0
         for name in support.stance:
             i = sole_ids[name]
-            self.slip = max(self.slip, float(np.linalg.norm((d.geom_xpos[i] - initial[name])[:2])))
-            self.sole_tilt = max(self.sole_tilt, tilt(d.geom_xmat[i].reshape(3, 3)))
+            p0, R0 = initial[name]
+            shift = d.geom_xpos[i] - p0
+            shift -= (shift @ R0[:, 2]) * R0[:, 2]  # in the sole's initial plane
+            self.slip = max(self.slip, float(np.linalg.norm(shift)))
+            self.sole_tilt = max(self.sole_tilt, tilt(R0.T @ d.geom_xmat[i].reshape(3, 3)))
         self.sole_tilt_max = max(self.sole_tilt_max, self.sole_tilt)
         self.pelvis_tilt = tilt(d.xmat[pelvis].reshape(3, 3))
         if d.ncon:
