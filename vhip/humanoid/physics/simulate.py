@@ -37,6 +37,9 @@ from .wbc import Targets, WholeBodyQP
 QP_PERIOD = 0.002
 CONTROL_PERIOD = 0.01
 PUSH_DURATION = 0.01
+#: Without a push, the plan (and so the CoM drift) starts this late [s]: the soles first sink
+#: into MuJoCo's soft contacts (about 1 mm).
+SETTLE_TIME = 0.2
 PUSH_TIME = 1.0
 DURATION = 4.0
 #: Rest CoM height above the soles [m]: the push-limit optimum of the actuation-limited plan (see HUMANOID_STATUS.md).
@@ -324,6 +327,7 @@ def run(
     record_every = max(1, round(1.0 / (RECORD_FPS * TIMESTEP)))
     push_start = round(options.push_time / TIMESTEP) if options.push else -1
     push_steps = round(PUSH_DURATION / TIMESTEP)
+    settle_steps = min(round(SETTLE_TIME / TIMESTEP), steps - 1)
     push_force = np.zeros(3)
     if options.push:
         push_force[:2] = robot.mass * np.asarray(options.push, dtype=float) / PUSH_DURATION
@@ -355,7 +359,7 @@ def run(
             tau = result.tau
             physics.state.controls(tau, d.ctrl)
         if plan is None and (
-            (push_start < 0 and k == 0) or (push_start >= 0 and k == push_start + push_steps)
+            (push_start < 0 and k == settle_steps) or (push_start >= 0 and k == push_start + push_steps)
         ):
             plan_start = k
             if push_start >= 0:
