@@ -56,6 +56,14 @@ def test_tracking_bounds(short_run):
     assert np.linalg.norm(trajectory.com_ref[-1] - trajectory.com_ref[0]) > 0.2
 
 
+def test_paper_target_height_within_the_reach(short_run):
+    _trajectory, metrics, _robot = short_run
+    assert metrics["target_height"] == pytest.approx(0.8)  # the paper's, no longer lowered
+    assert 0.85 < metrics["leg_reach"] < 0.9  # JVRC-1's straight-ish stance leg (knee 0.25 rad)
+    low, high = metrics["com_height_range"]
+    assert metrics["max_height"] > 0.8 and high > low
+
+
 def test_joint_limits_hold(short_run):
     trajectory, metrics, jvrc = short_run
     assert metrics["joint_limits_ok"]

@@ -47,6 +47,31 @@ def test_stands_on_two_feet(physics):
     assert m["sole_slip_max"] < 1e-3 and m["sole_tilt_max"] < 0.01
 
 
+def test_plan_bounded_by_the_legs_reach(one_foot):
+    from vhip.humanoid.physics.stance import KNEE_NEARLY_STRAIGHT, REACH_MARGIN, stance_knee_angle, standing_pose
+
+    limits = one_foot.limits
+    assert 0.87 < limits.max_height < 0.89  # one foot: 0.894 m (knee 0.25 rad) minus 1 cm
+    reach = limits.max_height + REACH_MARGIN
+    rest = limits.limits.cop_region.position
+    q = standing_pose(
+        one_foot.physics.robot,
+        one_foot.support,
+        rest + [0.0, 0.0, reach - 2e-3],
+        pelvis_roll=simulate.ONE_FOOT_ROLLS[0],
+        torso_roll=simulate.ONE_FOOT_ROLLS[1],
+    )
+    assert KNEE_NEARLY_STRAIGHT <= stance_knee_angle(one_foot.physics.robot, one_foot.support, q) < 0.45
+    stabilizer = simulate.BalanceController("vhip", limits, 0.83, 9.81, 62.4).controller
+    assert stabilizer.limits.max_height == limits.max_height and stabilizer.fallback
+
+
+def test_recovered_push_tracks_the_point_mass_plan(one_foot):
+    m = _run(one_foot, push=(0.25, 0.0), push_time=0.2, duration=1.2)
+    assert not m["fell"] and m["fallback_cycles"] == 0
+    assert m["com_deviation_max"] < 0.01  # the plan stays within the reach, the QP tracks it
+
+
 def test_recovers_a_push(one_foot):
     m = _run(one_foot, push=(0.15, 0.0), push_time=0.2, duration=1.6)
     assert not m["fell"] and m["came_to_rest"] and m["time_to_rest"] > 0.0
@@ -59,6 +84,8 @@ def test_too_large_a_push_is_a_fall_not_an_exception(one_foot):
     m = _run(one_foot, push=(1.2, 0.0), push_time=0.1, duration=3.0)
     assert m["fell"] is True and 0.1 < m["fall_time"] < 3.0
     assert m["came_to_rest"] is False and m["time_to_rest"] is None
+    # Stabilizer3D(fallback=True): no capture plan -> the braking action, counted with its reason
+    assert m["fallback_cycles"] > 0 and "no capture solution" in m["fallback_reason"]
     json.dumps(m)  # JSON-ready
 
 
