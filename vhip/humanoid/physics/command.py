@@ -52,8 +52,9 @@ def physics_options(args: argparse.Namespace) -> Any:
         video=(args.video, (".mp4", ".gif")),
         html=(args.html, (".html", ".htm")),
         json=(getattr(args, "json", None), (".json",)),
+        frame_png=(getattr(args, "frame_png", None), (".png",)),
     )
-    record = args.video is not None or args.html is not None
+    record = args.video is not None or args.html is not None or getattr(args, "frame_png", None) is not None
     return RunOptions(
         support=support,
         push=push,
@@ -114,11 +115,17 @@ def run_physics(args: argparse.Namespace, progress: bool | None) -> int:
 
     result = run(options, progress=progress)
     metrics = result.metrics
-    if args.video is not None:
+    frame_png = getattr(args, "frame_png", None)
+    if args.video is not None or frame_png is not None:
         from .outputs import render_physics_video
 
-        render_physics_video(result, args.video, args.fps, args.width, args.height, progress)
-        metrics["video"] = args.video
+        render_physics_video(
+            result, args.video, args.fps, args.width, args.height, progress, frame_png=frame_png
+        )
+        if args.video is not None:
+            metrics["video"] = args.video
+        if frame_png is not None:
+            metrics["frame_png"] = frame_png
     if args.html is not None:
         from .outputs import write_physics_html
 
@@ -128,7 +135,7 @@ def run_physics(args: argparse.Namespace, progress: bool | None) -> int:
         with open(args.json, "w", encoding="utf-8") as handle:
             json.dump(metrics, handle, indent=1)
     print(format_physics(metrics))
-    for key in ("video", "html"):
+    for key in ("video", "frame_png", "html"):
         if key in metrics:
             print(f"  saved              {metrics[key]}")
     if getattr(args, "json", None):

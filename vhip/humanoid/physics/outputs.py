@@ -8,7 +8,7 @@ from ..._optional import require
 from ..._progress import progress as progress_bar
 from ...viz.video import VideoWriter
 from ..render_html import write_player
-from ..render_video import OffscreenRenderer, Overlay, offscreen_gl
+from ..render_video import OffscreenRenderer, Overlay, frame_index, offscreen_gl, write_png
 from .simulate import RunResult
 
 
@@ -31,9 +31,20 @@ def caption_lines(result: RunResult, t: float) -> list[str]:
 
 
 def render_physics_video(
-    result: RunResult, path: str, fps: float, width: int, height: int, progress: bool | None = None
+    result: RunResult,
+    path: str | None,
+    fps: float,
+    width: int,
+    height: int,
+    progress: bool | None = None,
+    frame_png: str | None = None,
+    frame_time: float | None = None,
 ) -> int:
-    """Render the recorded frames of a physics run to a video; returns the number of frames."""
+    """Render the recorded frames of a physics run to a video; returns the number of frames.
+
+    ``path`` None: no video, only ``frame_png``, the PNG of the frame nearest ``frame_time`` [s]
+    (default :func:`default_frame_time`).
+    """
     offscreen_gl()
     mujoco = require("mujoco")
     model = result.physics.model
@@ -41,19 +52,41 @@ def render_physics_video(
     frames = sample(result, fps)
     renderer = OffscreenRenderer(model, width, height, (0.0, 0.0, 0.6))
     polygon = result.polygon + np.array([0.0, 0.0, 0.002])
+    times = np.array([f.t for f in frames])
+    png_index = -1
+    if frame_png is not None:
+        png_index = frame_index(times, default_frame_time(result) if frame_time is None else frame_time)
+    writer = VideoWriter(path, fps) if path is not None else None
     try:
-        with VideoWriter(path, fps) as writer:
-            for n, frame in enumerate(
-                progress_bar(frames, total=len(frames), desc="video", enabled=progress)
-            ):
-                data.qpos[:] = frame.qpos
-                mujoco.mj_kinematics(model, data)
-                trail = np.array([f.com_ref for f in frames[: n + 1 : 3]])
-                overlay = Overlay(polygon, frame.cop, frame.com, trail, caption_lines(result, frame.t))
-                writer.write(renderer.render(data, overlay))
+        for n, frame in enumerate(progress_bar(frames, total=len(frames), desc="video", enabled=progress)):
+            if writer is None and n != png_index:
+                continue
+            data.qpos[:] = frame.qpos
+            mujoco.mj_kinematics(model, data)
+            trail = np.array([f.com_ref for f in frames[: n + 1 : 3]])
+            overlay = Overlay(polygon, frame.cop, frame.com, trail, caption_lines(result, frame.t))
+            image = renderer.render(data, overlay)
+            if writer is not None:
+                writer.write(image)
+            if n == png_index:
+                write_png(frame_png, image)
+    except BaseException:
+        if writer is not None:
+            writer.abort()
+        raise
     finally:
         renderer.close()
+    if writer is not None:
+        writer.close()
     return len(frames)
+
+
+def default_frame_time(result: RunResult) -> float:
+    """Time of the README frame [s]: 0.25 s after the push (the CoP at the sole's edge), else a third."""
+    m = result.metrics
+    if m.get("push_time") is not None:
+        return float(m["push_time"]) + 0.25
+    return result.frames[-1].t / 3.0 if result.frames else 0.0
 
 
 def sample(result: RunResult, fps: float) -> list:
@@ -93,4 +126,4 @@ def write_physics_html(result: RunResult, path: str, fps: float) -> int:
     )
 
 
-__all__ = ["caption_lines", "render_physics_video", "sample", "write_physics_html"]
+__all__ = ["caption_lines", "default_frame_time", "render_physics_video", "sample", "write_physics_html"]

@@ -214,10 +214,10 @@ def study(
 
 
 def table(cells: list[Cell]) -> str:
-    """Markdown table of the study."""
+    """Markdown table of the study: robot / plan within the robot's limits / the paper's point mass."""
     lines = [
-        "| support, direction | vhip (point mass) | DCM peer (point mass) "
-        "| vhip at its limit: peak torque, CoM vs plan |",
+        "| support, direction | vhip: robot / plan / point mass | DCM peer: robot / plan / point mass "
+        "| vhip at its limit: peak torque, CoM vs plan, tilt, slip |",
         "| --- | --- | --- | --- |",
     ]
     keys = sorted({(c.support, c.direction) for c in cells}, key=lambda k: (k[0] != "one", k[1]))
@@ -226,11 +226,13 @@ def table(cells: list[Cell]) -> str:
         text = [f"{support} foot{'' if support == 'one' else 's'}, {direction}"]
         for name in ("vhip", "dcm"):
             c = row.get(name)
-            text.append("–" if c is None else f"{c.limit:.2f} ({c.point_mass:.2f})")
+            text.append("–" if c is None else f"{c.limit:.2f} / {c.plan:.2f} / {c.point_mass:.2f}")
         v = row.get("vhip")
         if v is not None and v.metrics:
+            m = v.metrics
             text.append(
-                f"{v.metrics['peak_torque_ratio'] * 100:.0f}%, {v.metrics['com_deviation_max'] * 1e3:.0f} mm"
+                f"{m['peak_torque_ratio'] * 100:.0f}%, {m['com_deviation_max'] * 1e3:.1f} mm, "
+                f"{math.degrees(m['sole_tilt_max']):.2f} deg, {m['sole_slip_max'] * 1e3:.1f} mm"
             )
         else:
             text.append("–")
@@ -254,7 +256,7 @@ def save(cells: list[Cell], folder: str) -> list[str]:
 
 
 def figure(cells: list[Cell], path: str) -> str:
-    """Bar chart of the limits (robot and point mass, per controller)."""
+    """Bar chart of the largest push per cell: robot, plan within its limits, paper's point mass."""
     from ..._optional import require
 
     require("matplotlib")
@@ -265,21 +267,23 @@ def figure(cells: list[Cell], path: str) -> str:
 
     labels = sorted({(c.support, c.direction) for c in cells}, key=lambda k: (k[0] != "one", k[1]))
     x = np.arange(len(labels))
-    fig, ax = plt.subplots(figsize=(9, 4))
+    fig, ax = plt.subplots(figsize=(10, 4.2))
+    width = 0.13
+    series = (("limit", "JVRC-1 in MuJoCo", 1.0), ("plan", "plan in the robot's limits", 0.55),
+              ("point_mass", "paper's point mass", 0.25))  # fmt: skip
     for i, (name, colour) in enumerate((("vhip", "tab:blue"), ("dcm", "tab:orange"))):
-        robot = [
-            next((c.limit for c in cells if (c.support, c.direction) == k and c.controller == name), 0.0)
-            for k in labels
-        ]
-        mass = [
-            next((c.point_mass for c in cells if (c.support, c.direction) == k and c.controller == name), 0.0)
-            for k in labels
-        ]
-        ax.bar(x + (i - 0.5) * 0.38, mass, 0.36, color=colour, alpha=0.3, label=f"{name}, point mass")
-        ax.bar(x + (i - 0.5) * 0.38, robot, 0.36, color=colour, label=f"{name}, JVRC-1 in MuJoCo")
-    ax.set_xticks(x, [f"{s}: {d}" for s, d in labels], rotation=20)
+        for j, (field, text, alpha) in enumerate(series):
+            values = [
+                next((getattr(c, field) for c in cells if (c.support, c.direction) == k and c.controller == name), 0.0)
+                for k in labels
+            ]
+            offset = (3 * i + j - 2.5) * width
+            ax.bar(x + offset, values, width, color=colour, alpha=alpha, label=f"{name}: {text}")
+    ax.set_xticks(x, [f"{s} foot{'' if s == 'one' else 's'}: {d}" for s, d in labels], rotation=20)
     ax.set_ylabel("largest push recovered [m/s]")
-    ax.legend(fontsize=8)
+    ax.set_title("JVRC-1, 100 N m: largest push recovered without stepping")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
