@@ -129,7 +129,12 @@ def point_mass_recovers(
 
 
 def robot_limit(
-    prepared: Any, controller: str, unit: tuple[float, float], torque_limit: float | None, iterations: int
+    prepared: Any,
+    controller: str,
+    unit: tuple[float, float],
+    torque_limit: float | None,
+    iterations: int,
+    upper: float = UPPER,
 ) -> tuple[float, dict[str, Any] | None]:
     """Largest push [m/s] along ``unit`` the robot recovers from, and the metrics of that run."""
     from .simulate import run
@@ -149,7 +154,7 @@ def robot_limit(
         runs[speed] = run(options, progress=False, prepared=prepared).metrics
         return recovered(runs[speed])
 
-    limit = bisect(success, UPPER, iterations)
+    limit = bisect(success, upper, iterations)
     return limit, runs.get(limit)
 
 
@@ -182,7 +187,10 @@ def study(
     directions: tuple[str, ...] | None = None,
     **options: Any,
 ) -> list[Cell]:
-    """Run the bisections (``quick``: 4 iterations instead of 6); returns the table's cells.
+    """Run the bisections (``quick``: 4 iterations instead of 7); returns the table's cells.
+
+    The robot's bisection searches [0, min(1.2, 1.5 x plan limit + 0.05)] m/s (resolution about
+    5 mm/s with 7 iterations): the robot tracks its plan, so its limit lies near the plan's.
 
     ``directions`` restricts the directions (None: all of :data:`DIRECTIONS`); other keywords
     are :class:`~vhip.humanoid.physics.simulate.RunOptions` fields (e.g. ``target_height``).
@@ -190,7 +198,7 @@ def study(
     from .model import build_model
     from .simulate import RunOptions, setup
 
-    iterations = 4 if quick else 6
+    iterations = 4 if quick else 7
     physics = build_model(torque_limit)
     cells = []
     for support in supports:
@@ -201,9 +209,10 @@ def study(
             if directions is not None and direction not in directions:
                 continue
             for controller in controllers:
-                limit, metrics = robot_limit(prepared, controller, unit, torque_limit, iterations)
-                pm = point_mass_limit(controller, region, height, unit)
                 pl = plan_limit(prepared, controller, unit)
+                upper = min(UPPER, 1.5 * pl + 0.05)  # the robot tracks the plan: search near its limit
+                limit, metrics = robot_limit(prepared, controller, unit, torque_limit, iterations, upper)
+                pm = point_mass_limit(controller, region, height, unit)
                 cell = Cell(support, direction, controller, limit, pm, pl, metrics)
                 log(
                     f"{support} foot, {direction:8s} {controller:4s}: robot {limit:.3f} m/s, "
