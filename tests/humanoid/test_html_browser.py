@@ -25,7 +25,7 @@ WIDTH, HEIGHT, BAR = 800, 600, 64  # window [px]; the player's bar (slider, time
 
 
 def screenshot(page, out) -> np.ndarray:
-    """RGB screenshot of a local page after 3 s of (virtual) time, software WebGL."""
+    """RGB screenshot of a local page after 1.5 s of (virtual) time, software WebGL."""
     subprocess.run(
         [
             CHROMIUM,
@@ -36,7 +36,7 @@ def screenshot(page, out) -> np.ndarray:
             "--enable-unsafe-swiftshader",
             "--hide-scrollbars",
             f"--window-size={WIDTH},{HEIGHT}",
-            "--virtual-time-budget=3000",
+            "--virtual-time-budget=1500",
             f"--screenshot={out}",
             f"file://{page}",
         ],
@@ -63,7 +63,7 @@ def test_kinematic_player_in_chromium(tmp_path):
     from vhip.humanoid.kinematic_run import run_humanoid_push
 
     page = tmp_path / "kinematic.html"
-    run_humanoid_push(duration=0.3, html=str(page), fps=10, progress=False)
+    run_humanoid_push(duration=0.15, html=str(page), fps=10, progress=False)
     assert_robot_and_timeline(screenshot(page, tmp_path / "kinematic.png"))
 
 
@@ -72,6 +72,6 @@ def test_physics_player_in_chromium(tmp_path):
     from vhip.humanoid.physics.simulate import RunOptions, run
 
     page = tmp_path / "physics.html"
-    result = run(RunOptions(support="one", push=(0.1, 0.0), push_time=0.1, duration=0.6, record=True), False)
-    write_physics_html(result, str(page), 20.0)
+    result = run(RunOptions(support="one", push=(0.1, 0.0), push_time=0.05, duration=0.3, record=True), False)
+    write_physics_html(result, str(page), 10.0)
     assert_robot_and_timeline(screenshot(page, tmp_path / "physics.png"))
