@@ -72,7 +72,8 @@ def format_physics(m: dict[str, Any]) -> str:
     push = (
         "none" if not m["push"] else f"({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:g} s"
     )
-    rest = f"yes, {m['time_to_rest']:.2f} s after the push" if m["came_to_rest"] else "no"
+    after = "after the push" if m["push"] else "after the start"
+    rest = f"yes, {m['time_to_rest']:.2f} s {after}" if m["came_to_rest"] else "no"
     mean = (m["qp_solve_time_mean"] or 0.0) * 1e3
     stab = (m["stabilizer_solve_time_mean"] or 0.0) * 1e6
     collisions = "YES " + ", ".join(m["self_collision_pairs"]) if m["self_collision"] else "none"
@@ -82,7 +83,8 @@ def format_physics(m: dict[str, Any]) -> str:
         f"  push               {push}",
         f"  fell               {'YES at {:.2f} s'.format(m['fall_time']) if m['fell'] else 'no'}",
         f"  came to rest       {rest}",
-        f"  CoM vs point mass  {m['com_deviation_max'] * 1e3:.1f} mm (max)",
+        f"  CoM vs point mass  {m['com_deviation_max'] * 1e3:.2f} mm (max; the plan's height <= "
+        f"{m['max_height']:.3f} m, the legs' reach)",
         f"  peak torque        {m['peak_torque_ratio'] * 100:.0f}% of the limit",
         f"  stance sole        slip {m['sole_slip_max'] * 1e3:.2f} mm, "
         f"tilt {math.degrees(m['sole_tilt_max']):.2f} deg",
