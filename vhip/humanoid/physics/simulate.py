@@ -342,6 +342,7 @@ def run(
     ground = float(balance.region.position[2])
     balance.compute(balance.rest_point(), np.zeros(3))  # load the compiled solver before timing
     wall = time.perf_counter()
+    cpu = time.process_time()
     for k in progress_bar(range(steps), total=steps, desc="physics", enabled=progress):
         t = k * TIMESTEP
         if k % qp_every == 0:
@@ -364,11 +365,12 @@ def run(
             plan_start = k
             if push_start >= 0:
                 rec.push_velocity = (state.com_velocity - velocity_before).tolist()
-            planning = time.perf_counter()
+            planning, planning_cpu = time.perf_counter(), time.process_time()
             plan = point_mass_plan(
                 planner, state.com, state.com_velocity, (steps - k) // control_every + 1, g
             )
             wall += time.perf_counter() - planning  # the plan is a metric, not part of the control loop
+            cpu += time.process_time() - planning_cpu
         if k == push_start:
             velocity_before = state.com_velocity.copy()
         d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0
@@ -409,8 +411,10 @@ def run(
                 break
         mujoco.mj_step(m, d)
     elapsed = time.perf_counter() - wall
+    cpu_time = time.process_time() - cpu
     simulated = (k + 1) * TIMESTEP
     metrics = rec.metrics(options, physics, balance, fell_at, simulated, elapsed, ready)
+    metrics["real_time_factor_cpu"] = simulated / cpu_time if cpu_time > 0 else None
     polygon = ready.limits.point_mass_region.world_vertices
     return RunResult(metrics, frames, polygon, physics)
 
