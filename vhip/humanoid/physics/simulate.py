@@ -327,7 +327,8 @@ def run(
     record_every = max(1, round(1.0 / (RECORD_FPS * TIMESTEP)))
     push_start = round(options.push_time / TIMESTEP) if options.push else -1
     push_steps = round(PUSH_DURATION / TIMESTEP)
-    settle_steps = min(round(SETTLE_TIME / TIMESTEP), steps - 1)
+    # a run that starts moving (the tilted scenario) is planned from its first step
+    settle_steps = 0 if ready.v0 is not None else min(round(SETTLE_TIME / TIMESTEP), steps - 1)
     push_force = np.zeros(3)
     if options.push:
         push_force[:2] = robot.mass * np.asarray(options.push, dtype=float) / PUSH_DURATION
