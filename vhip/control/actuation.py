@@ -320,6 +320,51 @@ def support_region(regions: Sequence[Contact], position: str | ArrayLike = "cent
     return _region_contact(base, hull, position)
 
 
+def shared_support_region(
+    soles: Sequence[Contact],
+    ankles: Sequence[AnkleGeometry],
+    normal_force: float,
+    tangential_ratio: float = 0.0,
+    position: str | ArrayLike = "centre",
+) -> Contact:
+    r"""CoP region of coplanar soles whose normal force ``normal_force`` [N] they share in any split.
+
+    A CoP under one sole only is held by that sole alone, at the whole force:
+    its region :func:`cop_region` at ``normal_force``. A CoP between the soles
+    splits the force; with an even split each sole holds ``normal_force / n``,
+    and the total CoP is the mean of the soles' CoPs: the Minkowski mean of the
+    regions at ``normal_force / n``. For a given total force the ankle-torque
+    constraints are linear in the soles' forces and moments, so every convex
+    combination of achievable CoPs is achievable: the region is the convex
+    hull of the single-sole regions and of that mean.
+
+    Args:
+        soles: Stance soles on one plane.
+        ankles: Their ankles (:func:`ankle_in_sole`).
+        normal_force: Bound on the total normal force [N].
+        tangential_ratio: Bound on tangential / normal force [-].
+        position: ``"centre"`` (centroid of the hull) or a point [m], world frame.
+    """
+    from itertools import product
+
+    from scipy.spatial import ConvexHull
+
+    if len(soles) != len(ankles) or not soles:
+        raise ProblemError("ankles", len(ankles), f"give one ankle per sole ({len(soles)} soles)")
+    force = check.positive("normal_force", normal_force, unit="N")
+    alone = [cop_region(s, a, force, tangential_ratio, 0.0, "centre") for s, a in zip(soles, ankles, strict=True)]
+    shared = [
+        cop_region(s, a, force / len(soles), tangential_ratio, 0.0, "centre").world_vertices
+        for s, a in zip(soles, ankles, strict=True)
+    ]
+    means = np.array([np.mean(combo, axis=0) for combo in product(*shared)])
+    base = soles[0]
+    world = np.vstack([r.world_vertices for r in alone] + [means])
+    points = (base.rotation[:, :2].T @ (world - base.position).T).T
+    hull = _polygon(points[ConvexHull(points).vertices])
+    return _region_contact(base, hull, position)
+
+
 def lever_arm(joint_position: ArrayLike, joint_axis: ArrayLike, cop: ArrayLike, com: ArrayLike) -> float:
     r"""Moment arm [m] about a joint axis of a unit force along the leg line from the CoP to the CoM.
 
@@ -398,6 +443,7 @@ def actuation_limits(
     tangential_ratio: float = 0.0,
     position: str | ArrayLike = "centre",
     load_share: float | None = None,
+    shared: bool = False,
 ) -> ActuationLimits:
     r"""Stiffness bounds from the legs, then the CoP region from the ankles at the resulting force bound.
 
@@ -416,6 +462,8 @@ def actuation_limits(
         position: Stationary CoP (see :func:`cop_region`, :func:`support_region`).
         load_share: Fraction of the normal force bound each sole carries (default
             ``1 / len(soles)``: soles side by side share a sagittal load evenly).
+        shared: Several soles: the region of :func:`shared_support_region` (a CoP under
+            one sole loads it with the whole force) instead of ``load_share``'s hull.
     """
     g = check.positive("gravity", gravity, unit="m s^-2")
     z_f = check.positive("target_height", target_height, unit="m")
@@ -429,6 +477,11 @@ def actuation_limits(
     share = 1.0 / max(len(soles), 1) if load_share is None else check.positive("load_share", load_share)
     if len(soles) != len(ankles) or not soles:
         raise ProblemError("ankles", len(ankles), f"give one ankle per sole ({len(soles)} soles)")
+    if shared and len(soles) > 1:
+        region = shared_support_region(soles, ankles, force, tangential_ratio, position)
+        if cop_margin > 0.0:
+            region = Contact(region.position, region.rotation, vertices=shrink(np.array(region.vertices), cop_margin))
+        return ActuationLimits(region, lo, hi, force, float(cop_margin))
     regions = [
         cop_region(sole, ankle, share * force, tangential_ratio, cop_margin, "centre")
         for sole, ankle in zip(soles, ankles, strict=True)
@@ -501,6 +554,7 @@ __all__ = [
     "cop_region",
     "lever_arm",
     "normal_force_bound",
+    "shared_support_region",
     "shrink",
     "stiffness_bounds",
     "support_region",

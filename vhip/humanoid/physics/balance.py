@@ -148,6 +148,7 @@ def planning_limits(
         leg_torque_limits=arm_limits,
         tangential_ratio=TANGENTIAL_RATIO,
         position="centre" if rest_cop is None else rest_cop,
+        shared=True,  # two feet: a CoP under one sole loads that sole's ankle with the whole force
     )  # no margin here: the stabilizer keeps cop_margin to every edge of the region
     full = support_region(soles, limits.cop_region.position)
     return PlanningLimits(limits, full, np.array(ankle_limits), float(max_height), float(cop_margin))
