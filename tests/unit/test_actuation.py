@@ -86,6 +86,27 @@ def test_support_region_two_feet():
         act.support_region([right, Contact([0.0, 0.1, 0.1], half_sizes=(0.1, 0.04))])
 
 
+def test_shared_support_region_two_feet():
+    right = Contact([0.0, -0.1, 0.0], half_sizes=(0.11, 0.045))
+    left = Contact([0.0, 0.1, 0.0], half_sizes=(0.11, 0.045))
+    force = 1000.0  # alone, a sole holds its CoP 6.5 cm ahead of its centre; shared, the whole sole
+    region = act.shared_support_region([right, left], [ANKLE, ANKLE], force)
+    world = region.world_vertices
+    front = -0.035 + 100.0 / force
+    assert world[:, 0].max() == pytest.approx(0.11)  # between the feet: the even split reaches the toes
+    assert np.abs(world[:, 1]).max() == pytest.approx(0.145)  # the outer edges, each sole alone
+    for y in (-0.145, 0.145):  # under one sole, its ankle holds the whole force
+        outer = world[np.isclose(world[:, 1], y)]
+        assert outer[:, 0].max() == pytest.approx(front, abs=1e-9)
+    assert region.margin([0.1, 0.0, 0.0]) > 0.0 and region.margin([0.1, 0.1, 0.0]) < 0.0
+    # the load-share hull (even split everywhere) is looser at the outer front corners
+    loose = act.support_region([right, left])
+    assert loose.world_vertices[:, 0].max() == pytest.approx(0.11)
+    limits = act.actuation_limits([right, left], [ANKLE, ANKLE], 62.4, 0.1 * G, 2 * G, 0.8, 0.8, G, shared=True)
+    again = act.shared_support_region([right, left], [ANKLE, ANKLE], limits.normal_force_max)
+    assert np.allclose(limits.cop_region.world_vertices, again.world_vertices)
+
+
 def test_stiffness_bounds_from_leg_torques():
     arm = act.lever_arm([0.05, 0.0, 0.4], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.8])
     assert arm == pytest.approx(0.05)
