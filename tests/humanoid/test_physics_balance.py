@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from humanoid_support import PHYSICS, parsed_args, require_modules
 
@@ -48,7 +49,12 @@ def test_stands_on_two_feet(physics):
 
 
 def test_plan_bounded_by_the_legs_reach(one_foot):
-    from vhip.humanoid.physics.stance import KNEE_NEARLY_STRAIGHT, REACH_MARGIN, stance_knee_angle, standing_pose
+    from vhip.humanoid.physics.stance import (
+        KNEE_NEARLY_STRAIGHT,
+        REACH_MARGIN,
+        stance_knee_angle,
+        standing_pose,
+    )
 
     limits = one_foot.limits
     assert 0.87 < limits.max_height < 0.89  # one foot: 0.894 m (knee 0.25 rad) minus 1 cm
@@ -57,7 +63,7 @@ def test_plan_bounded_by_the_legs_reach(one_foot):
     q = standing_pose(
         one_foot.physics.robot,
         one_foot.support,
-        rest + [0.0, 0.0, reach - 2e-3],
+        rest + np.array([0.0, 0.0, reach - 2e-3]),
         pelvis_roll=simulate.ONE_FOOT_ROLLS[0],
         torso_roll=simulate.ONE_FOOT_ROLLS[1],
     )

@@ -1,4 +1,4 @@
-"""The paper's tilted-foothold scenario under physics: set-up (foothold, pose, contact-consistent velocity)."""
+"""The paper's tilted-foothold scenario under physics: foothold, pose, contact-consistent velocity."""
 
 from __future__ import annotations
 
@@ -32,7 +32,9 @@ def test_initial_state_is_the_papers(tilted):
     assert np.allclose(p, contact.position, atol=1e-5) and np.allclose(R, contact.rotation, atol=1e-4)
     pin.computeJointJacobians(robot.model, robot.data, q)
     pin.updateFramePlacements(robot.model, robot.data)
-    J = pin.getFrameJacobian(robot.model, robot.data, robot.model.getFrameId("r_sole"), pin.LOCAL_WORLD_ALIGNED)
+    J = pin.getFrameJacobian(
+        robot.model, robot.data, robot.model.getFrameId("r_sole"), pin.LOCAL_WORLD_ALIGNED
+    )
     assert np.abs(J @ v).max() < 1e-8  # the stance sole starts at rest on the foothold
     comd = pin.jacobianCenterOfMass(robot.model, robot.data, q) @ v
     assert 1.3 < np.linalg.norm(comd) < 1.5 and comd[2] == pytest.approx(0.5, abs=1e-6)

@@ -102,7 +102,9 @@ def test_shared_support_region_two_feet():
     # the load-share hull (even split everywhere) is looser at the outer front corners
     loose = act.support_region([right, left])
     assert loose.world_vertices[:, 0].max() == pytest.approx(0.11)
-    limits = act.actuation_limits([right, left], [ANKLE, ANKLE], 62.4, 0.1 * G, 2 * G, 0.8, 0.8, G, shared=True)
+    limits = act.actuation_limits(
+        [right, left], [ANKLE, ANKLE], 62.4, 0.1 * G, 2 * G, 0.8, 0.8, G, shared=True
+    )
     again = act.shared_support_region([right, left], [ANKLE, ANKLE], limits.normal_force_max)
     assert np.allclose(limits.cop_region.world_vertices, again.world_vertices)
 

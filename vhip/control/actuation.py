@@ -352,7 +352,9 @@ def shared_support_region(
     if len(soles) != len(ankles) or not soles:
         raise ProblemError("ankles", len(ankles), f"give one ankle per sole ({len(soles)} soles)")
     force = check.positive("normal_force", normal_force, unit="N")
-    alone = [cop_region(s, a, force, tangential_ratio, 0.0, "centre") for s, a in zip(soles, ankles, strict=True)]
+    alone = [
+        cop_region(s, a, force, tangential_ratio, 0.0, "centre") for s, a in zip(soles, ankles, strict=True)
+    ]
     shared = [
         cop_region(s, a, force / len(soles), tangential_ratio, 0.0, "centre").world_vertices
         for s, a in zip(soles, ankles, strict=True)
@@ -480,7 +482,9 @@ def actuation_limits(
     if shared and len(soles) > 1:
         region = shared_support_region(soles, ankles, force, tangential_ratio, position)
         if cop_margin > 0.0:
-            region = Contact(region.position, region.rotation, vertices=shrink(np.array(region.vertices), cop_margin))
+            region = Contact(
+                region.position, region.rotation, vertices=shrink(np.array(region.vertices), cop_margin)
+            )
         return ActuationLimits(region, lo, hi, force, float(cop_margin))
     regions = [
         cop_region(sole, ankle, share * force, tangential_ratio, cop_margin, "centre")

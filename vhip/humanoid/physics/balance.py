@@ -169,7 +169,9 @@ class BalanceController:
         fallback_reason: Why the first of them had no plan (None: none).
     """
 
-    def __init__(self, kind: str, planning: PlanningLimits, target_height: float, gravity: float, mass: float):
+    def __init__(
+        self, kind: str, planning: PlanningLimits, target_height: float, gravity: float, mass: float
+    ):
         limits = planning.limits
         self.kind = kind
         self.region = limits.cop_region

@@ -26,11 +26,11 @@ from numpy.typing import NDArray
 
 from ..._optional import require
 from ..._progress import progress as progress_bar
-from ...model import DEFAULT_GRAVITY, integrate
 from ...control.actuation import ActuationLimits
+from ...model import DEFAULT_GRAVITY, integrate
+from ..errors import IKError
 from .balance import LAMBDA_BOUNDS, BalanceController, PlanningLimits, planning_limits
 from .model import JOINT_DAMPING, TIMESTEP, PhysicsModel, build_model
-from ..errors import IKError
 from .stance import REACH_MARGIN, Support, make_support, reach_height, standing_pose
 from .wbc import Targets, WholeBodyQP
 
@@ -42,7 +42,8 @@ PUSH_DURATION = 0.01
 SETTLE_TIME = 0.2
 PUSH_TIME = 1.0
 DURATION = 4.0
-#: Rest CoM height above the soles [m]: the push-limit optimum of the actuation-limited plan (see HUMANOID_STATUS.md).
+#: Rest CoM height above the soles [m]: the push-limit optimum of the actuation-limited plan
+#: (lower: the knee cannot hold the rest stiffness; higher: smaller CoP region; HUMANOID_STATUS.md).
 TARGET_HEIGHT = 0.83
 #: Pelvis and chest roll of the one-foot pose [rad]: leaning over the stance leg unloads its hip roll.
 ONE_FOOT_ROLLS = (0.1, 0.3)
@@ -344,6 +345,7 @@ def run(
     balance.compute(balance.rest_point(), np.zeros(3))  # load the compiled solver before timing
     wall = time.perf_counter()
     cpu = time.process_time()
+    velocity_before = np.zeros(3)
     for k in progress_bar(range(steps), total=steps, desc="physics", enabled=progress):
         t = k * TIMESTEP
         if k % qp_every == 0:
@@ -377,7 +379,8 @@ def run(
         d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0
         if k == 0:
             initial_soles = {
-                name: (d.geom_xpos[i].copy(), d.geom_xmat[i].reshape(3, 3).copy()) for name, i in sole_ids.items()
+                name: (d.geom_xpos[i].copy(), d.geom_xmat[i].reshape(3, 3).copy())
+                for name, i in sole_ids.items()
             }
         if trace is not None and k % control_every == 0:
             trace.append(

@@ -105,7 +105,10 @@ def standing_pose(
         task = pink.FrameTask(frame, position_cost=100.0, orientation_cost=100.0)
         task.set_target(pin.SE3(R, p))
         tasks.append(task)
-    for frame, angle, tip in (("PELVIS_S", pelvis_roll, pelvis_pitch), ("WAIST_R_S", torso_roll, torso_pitch)):
+    for frame, angle, tip in (
+        ("PELVIS_S", pelvis_roll, pelvis_pitch),
+        ("WAIST_R_S", torso_roll, torso_pitch),
+    ):
         task = pink.FrameTask(frame, position_cost=0.0, orientation_cost=[10.0, 10.0, 1.0])
         task.set_target(pin.SE3(pitch(tip) @ roll(angle), np.zeros(3)))
         tasks.append(task)
@@ -147,7 +150,7 @@ def reach_height(
     bounds: tuple[float, float] = (0.6, 1.0),
     tolerance: float = 5e-4,
 ) -> float:
-    """The legs' reach: CoM height [m] above the stance soles of the standing pose whose stance knee is ``knee``.
+    """The legs' reach: CoM height [m] above the stance soles when the stance knee is bent ``knee``.
 
     Bisection on the CoM height of :func:`standing_pose` (same soles, same ``lean``: its keyword arguments,
     CoM above ``com_xy``): the highest height whose pose exists with every

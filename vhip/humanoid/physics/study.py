@@ -16,8 +16,8 @@ from __future__ import annotations
 import json
 import math
 import os
-from dataclasses import replace
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -90,7 +90,9 @@ def recovered(m: dict[str, Any]) -> bool:
     )
 
 
-def pendulum_recovers(controller: Any, rest: NDArray, velocity: tuple[float, float], duration: float = 4.0) -> bool:
+def pendulum_recovers(
+    controller: Any, rest: NDArray, velocity: tuple[float, float], duration: float = 4.0
+) -> bool:
     """Whether the exact pendulum under ``controller`` (10 ms cycles) comes to rest after the push."""
     gravity = controller.gravity
     c, v = rest.copy(), np.array([velocity[0], velocity[1], 0.0])
@@ -171,7 +173,11 @@ def plan_limit(prepared: Any, controller: str, unit: tuple[float, float]) -> flo
     from .balance import BalanceController
 
     balance = BalanceController(
-        controller, prepared.limits, prepared.options.target_height, prepared.gravity, prepared.physics.robot.mass
+        controller,
+        prepared.limits,
+        prepared.options.target_height,
+        prepared.gravity,
+        prepared.physics.robot.mass,
     )
     rest = balance.rest_point()
     return bisect(lambda s: pendulum_recovers(balance.controller, rest, (s * unit[0], s * unit[1])), 3.0, 8)
@@ -283,7 +289,14 @@ def figure(cells: list[Cell], path: str) -> str:
     for i, (name, colour) in enumerate((("vhip", "tab:blue"), ("dcm", "tab:orange"))):
         for j, (field, text, alpha) in enumerate(series):
             values = [
-                next((getattr(c, field) for c in cells if (c.support, c.direction) == k and c.controller == name), 0.0)
+                next(
+                    (
+                        getattr(c, field)
+                        for c in cells
+                        if (c.support, c.direction) == k and c.controller == name
+                    ),
+                    0.0,
+                )
                 for k in labels
             ]
             offset = (3 * i + j - 2.5) * width
