@@ -37,6 +37,7 @@ DIRECTIONS = {
     },
     "two": {"forward": (1.0, 0.0), "lateral": (0.0, 1.0), "45 deg": (math.sqrt(0.5), math.sqrt(0.5))},
 }
+SUPPORT_NAMES = {"one": "one foot", "two": "two feet"}
 MAX_SLIP = 5e-3
 MAX_TILT = math.radians(2.0)
 PUSH_TIME = 0.3
@@ -238,10 +239,10 @@ def table(cells: list[Cell]) -> str:
     keys = sorted({(c.support, c.direction) for c in cells}, key=lambda k: (k[0] != "one", k[1]))
     for support, direction in keys:
         row = {c.controller: c for c in cells if (c.support, c.direction) == (support, direction)}
-        text = [f"{support} foot{'' if support == 'one' else 's'}, {direction}"]
+        text = [f"{SUPPORT_NAMES[support]}, {direction}"]
         for name in ("vhip", "dcm"):
             c = row.get(name)
-            text.append("–" if c is None else f"{c.limit:.2f} / {c.plan:.2f} / {c.point_mass:.2f}")
+            text.append("–" if c is None else f"{c.limit:.3f} / {c.plan:.3f} / {c.point_mass:.3f}")
         v = row.get("vhip")
         if v is not None and v.metrics:
             m = v.metrics
@@ -301,7 +302,7 @@ def figure(cells: list[Cell], path: str) -> str:
             ]
             offset = (3 * i + j - 2.5) * width
             ax.bar(x + offset, values, width, color=colour, alpha=alpha, label=f"{name}: {text}")
-    ax.set_xticks(x, [f"{s} foot{'' if s == 'one' else 's'}: {d}" for s, d in labels], rotation=20)
+    ax.set_xticks(x, [f"{SUPPORT_NAMES[s]}: {d}" for s, d in labels], rotation=20)
     ax.set_ylabel("largest push recovered [m/s]")
     ax.set_title("JVRC-1, 100 N m: largest push recovered without stepping")
     ax.legend(fontsize=7, ncol=2)
