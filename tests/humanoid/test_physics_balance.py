@@ -106,6 +106,8 @@ def test_too_large_a_push_is_a_fall_not_an_exception(one_foot):
         ["--physics", "--torque-limit", "-5"],
         ["--physics", "--push", "0.1", "0", "--push-time", "9", "--duration", "2"],
         ["--physics", "--json", "out.txt"],
+        ["--physics", "--scenario", "tilted", "--push", "0.1", "0"],
+        ["--physics", "--frame-png", "frame.jpg"],
     ],
 )
 def test_bad_options_exit_2_before_simulating(argv, tmp_path):
