@@ -46,17 +46,15 @@ def physics_options(args: argparse.Namespace) -> Any:
     torque = getattr(args, "torque_limit", None)
     if torque is not None and not (math.isfinite(torque) and 0.0 < torque <= MAX_TORQUE):
         raise bad_option("--torque-limit", torque, f"must be a torque in (0, {MAX_TORQUE:g}] N m")
-    if scenario == "tilted":
-        raise HumanoidOptionError(
-            "--scenario tilted: the tilted foothold is not available under physics yet "
-            "(see HUMANOID_STATUS.md)"
-        )
+    if scenario == "tilted" and push is not None:
+        raise HumanoidOptionError("--scenario tilted: the scenario sets its own initial velocity (no --push)")
     check_paths(
         video=(args.video, (".mp4", ".gif")),
         html=(args.html, (".html", ".htm")),
         json=(getattr(args, "json", None), (".json",)),
+        frame_png=(getattr(args, "frame_png", None), (".png",)),
     )
-    record = args.video is not None or args.html is not None
+    record = args.video is not None or args.html is not None or getattr(args, "frame_png", None) is not None
     return RunOptions(
         support=support,
         push=push,
@@ -65,6 +63,7 @@ def physics_options(args: argparse.Namespace) -> Any:
         controller=controller,
         duration=duration,
         record=record,
+        scenario=scenario,
     )
 
 
@@ -73,7 +72,8 @@ def format_physics(m: dict[str, Any]) -> str:
     push = (
         "none" if not m["push"] else f"({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:g} s"
     )
-    rest = f"yes, {m['time_to_rest']:.2f} s after the push" if m["came_to_rest"] else "no"
+    after = "after the push" if m["push"] else "after the start"
+    rest = f"yes, {m['time_to_rest']:.2f} s {after}" if m["came_to_rest"] else "no"
     mean = (m["qp_solve_time_mean"] or 0.0) * 1e3
     stab = (m["stabilizer_solve_time_mean"] or 0.0) * 1e6
     collisions = "YES " + ", ".join(m["self_collision_pairs"]) if m["self_collision"] else "none"
@@ -83,7 +83,8 @@ def format_physics(m: dict[str, Any]) -> str:
         f"  push               {push}",
         f"  fell               {'YES at {:.2f} s'.format(m['fall_time']) if m['fell'] else 'no'}",
         f"  came to rest       {rest}",
-        f"  CoM vs point mass  {m['com_deviation_max'] * 1e3:.1f} mm (max)",
+        f"  CoM vs point mass  {m['com_deviation_max'] * 1e3:.2f} mm (max; the plan's height <= "
+        f"{m['max_height']:.3f} m, the legs' reach)",
         f"  peak torque        {m['peak_torque_ratio'] * 100:.0f}% of the limit",
         f"  stance sole        slip {m['sole_slip_max'] * 1e3:.2f} mm, "
         f"tilt {math.degrees(m['sole_tilt_max']):.2f} deg",
@@ -116,11 +117,17 @@ def run_physics(args: argparse.Namespace, progress: bool | None) -> int:
 
     result = run(options, progress=progress)
     metrics = result.metrics
-    if args.video is not None:
+    frame_png = getattr(args, "frame_png", None)
+    if args.video is not None or frame_png is not None:
         from .outputs import render_physics_video
 
-        render_physics_video(result, args.video, args.fps, args.width, args.height, progress)
-        metrics["video"] = args.video
+        render_physics_video(
+            result, args.video, args.fps, args.width, args.height, progress, frame_png=frame_png
+        )
+        if args.video is not None:
+            metrics["video"] = args.video
+        if frame_png is not None:
+            metrics["frame_png"] = frame_png
     if args.html is not None:
         from .outputs import write_physics_html
 
@@ -130,7 +137,7 @@ def run_physics(args: argparse.Namespace, progress: bool | None) -> int:
         with open(args.json, "w", encoding="utf-8") as handle:
             json.dump(metrics, handle, indent=1)
     print(format_physics(metrics))
-    for key in ("video", "html"):
+    for key in ("video", "frame_png", "html"):
         if key in metrics:
             print(f"  saved              {metrics[key]}")
     if getattr(args, "json", None):

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -26,21 +26,30 @@ from numpy.typing import NDArray
 
 from ..._optional import require
 from ..._progress import progress as progress_bar
+from ...control.actuation import ActuationLimits
 from ...model import DEFAULT_GRAVITY, integrate
-from .balance import BalanceController, planning_limits
+from ..errors import IKError
+from .balance import LAMBDA_BOUNDS, BalanceController, PlanningLimits, planning_limits
 from .model import JOINT_DAMPING, TIMESTEP, PhysicsModel, build_model
-from .stance import Support, make_support, standing_pose
+from .stance import REACH_MARGIN, Support, make_support, reach_height, standing_pose
 from .wbc import Targets, WholeBodyQP
 
 QP_PERIOD = 0.002
 CONTROL_PERIOD = 0.01
 PUSH_DURATION = 0.01
+#: Without a push, the plan (and so the CoM drift) starts this late [s]: the soles first sink
+#: into MuJoCo's soft contacts (about 1 mm).
+SETTLE_TIME = 0.2
 PUSH_TIME = 1.0
 DURATION = 4.0
-#: Rest CoM height above the floor [m] (knees bent 0.85 rad: higher, less knee torque, less room to rise).
-TARGET_HEIGHT = 0.85
+#: Rest CoM height above the soles [m]: the push-limit optimum of the actuation-limited plan
+#: (lower: the knee cannot hold the rest stiffness; higher: smaller CoP region; HUMANOID_STATUS.md).
+TARGET_HEIGHT = 0.83
 #: Pelvis and chest roll of the one-foot pose [rad]: leaning over the stance leg unloads its hip roll.
 ONE_FOOT_ROLLS = (0.1, 0.3)
+#: Pelvis and chest forward pitch of the standing poses [rad]: leaning the trunk forward moves the
+#: hips back and the knees closer to the leg line, which unloads the knees (the hips take more).
+PITCHES = {"one": (0.0, 0.0), "two": (0.0, 0.0)}
 #: Rest: CoM within this distance [m] of the rest point, and speed below REST_SPEED [m/s].
 REST_DISTANCE = 0.01
 REST_SPEED = 0.02
@@ -64,7 +73,14 @@ class RunOptions:
         duration: Simulated time [s].
         target_height: Rest CoM height [m].
         record: Keep frames for a video or an HTML player.
-        cop_margin: CoP margin to the sole edges [m].
+        cop_margin: CoP margin to the CoP region's edges [m] (None: :data:`~.balance.COP_MARGIN`).
+        max_height: Highest CoM height of the plan above the soles [m] (None: the legs' reach
+            minus :data:`~.stance.REACH_MARGIN`).
+        plan_limits: ``"actuation"``: the CoP region and stiffness bounds derived from the
+            torque limits (:func:`~.balance.planning_limits`); ``"sole"``: the paper's point-mass
+            limits (the whole sole, [0.1 g, 2 g]), the QP then finds what the torques allow.
+        scenario: ``"flat"``, or ``"tilted"``: the paper's push-recovery scenario
+            (:func:`tilted_setup`; ``support``, ``push`` and ``target_height`` are then ignored).
     """
 
     support: str = "one"
@@ -76,6 +92,9 @@ class RunOptions:
     target_height: float = TARGET_HEIGHT
     record: bool = False
     cop_margin: float | None = None
+    max_height: float | None = None
+    scenario: str = "flat"
+    plan_limits: str = "actuation"
 
 
 class Frame(NamedTuple):
@@ -108,49 +127,147 @@ class Setup:
     limits: Any
     options: RunOptions
     gravity: float = DEFAULT_GRAVITY
+    v0: NDArray[np.float64] | None = None
 
 
 def setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
-    """Model, support, standing pose and planning limits of a run."""
+    """Model, support, standing pose, the legs' reach and the planning limits of a run."""
+    if options.scenario == "tilted":
+        return tilted_setup(options, physics)
     if physics is None:
         physics = build_model(options.torque_limit)
     robot = physics.robot
     support = make_support(options.support)
     feet = np.mean([support.poses[s][0] for s in support.stance], axis=0)
-    com_guess = feet + np.array([0.0, 0.0, options.target_height])
     rolls = ONE_FOOT_ROLLS if options.support == "one" else (0.0, 0.0)
-    q = standing_pose(robot, support, com_guess, pelvis_roll=rolls[0], torso_roll=rolls[1])
+    lean = {
+        "pelvis_roll": rolls[0],
+        "torso_roll": rolls[1],
+        "pelvis_pitch": PITCHES[options.support][0],
+        "torso_pitch": PITCHES[options.support][1],
+    }
+    if options.max_height is None:
+        max_height = reach_height(robot, support, feet[:2], lean) - REACH_MARGIN
+    else:
+        max_height = options.max_height
+    if not max_height >= options.target_height:
+        raise IKError(
+            f"target height {options.target_height:g} m above the legs' reach {max_height:.3f} m "
+            "(minus the margin)"
+        )
     kwargs = {} if options.cop_margin is None else {"cop_margin": options.cop_margin}
-    rest_cop = feet if options.support == "two" else None
-    first = planning_limits(
-        robot,
-        q,
-        support.stance,
-        physics.torque_limits,
-        options.target_height,
-        DEFAULT_GRAVITY,
-        rest_cop,
-        **kwargs,
-    )
-    rest = first.limits.cop_region.position
-    q = standing_pose(
-        robot,
-        support,
-        rest + np.array([0.0, 0.0, options.target_height]),
-        pelvis_roll=rolls[0],
-        torso_roll=rolls[1],
-    )
+    rest = feet if options.support == "two" else None
+    limits = None
+    for _ in range(2):  # the rest CoP depends on the pose, the pose on the rest CoP: iterate once
+        com = (feet if rest is None else rest) + np.array([0.0, 0.0, options.target_height])
+        q = standing_pose(robot, support, com, **lean)
+        limits = planning_limits(
+            robot,
+            q,
+            support.stance,
+            physics.torque_limits,
+            options.target_height,
+            max_height,
+            DEFAULT_GRAVITY,
+            rest,
+            **kwargs,
+        )
+        rest = limits.limits.cop_region.position
+    if options.plan_limits == "sole":
+        limits = sole_limits(limits, DEFAULT_GRAVITY)
+    return Setup(physics, support, q, limits, options)
+
+
+def sole_limits(limits: PlanningLimits, gravity: float) -> PlanningLimits:
+    """The paper's point-mass limits in place of the actuation-derived ones (same reach and margin)."""
+    lo, hi = (x * gravity for x in LAMBDA_BOUNDS)
+    actuation = ActuationLimits(limits.point_mass_region, lo, hi, math.inf, 0.0)
+    return limits._replace(limits=actuation)
+
+
+#: Height [m] the tilted scenario is lifted by, so that the tilted foothold clears the floor.
+TILTED_LIFT = 0.15
+
+
+class Foothold(NamedTuple):
+    """A tilted contact surface: position [m], rotation, half sizes [m] (of the sole it holds)."""
+
+    position: NDArray[np.float64]
+    rotation: NDArray[np.float64]
+    half_sizes: tuple[float, float]
+
+
+def contact_velocity(robot: Any, q: NDArray, sole: str, com_velocity: NDArray) -> NDArray[np.float64]:
+    """Smallest joint-space velocity with the sole at rest and the CoM at ``com_velocity`` [m/s]."""
+    pin = require("pinocchio")
+    model, data = robot.model, robot.data
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    J_sole = pin.getFrameJacobian(model, data, model.getFrameId(sole), pin.LOCAL_WORLD_ALIGNED)
+    J_com = pin.jacobianCenterOfMass(model, data, q)
+    A = np.vstack([J_sole, J_com])
+    b = np.concatenate([np.zeros(6), com_velocity])
+    return np.linalg.lstsq(A, b, rcond=None)[0]
+
+
+def tilted_setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
+    """The paper's push-recovery scenario under physics (:func:`vhip.scenarios.push_recovery`).
+
+    The right sole on the foothold rolled and pitched -0.3 rad and yawed 0.8 rad,
+    0.35 m from the CoM, which starts 0.8 m high at 1.3 e_x + 0.2 e_y + 0.5 e_z m/s
+    (frame of Fig. 1, about 1.4 m/s), the left foot lifted. The whole scene is
+    lifted :data:`TILTED_LIFT` so that the foothold box clears the floor. The
+    initial pose is the kinematic demo's (:func:`vhip.humanoid.scenario.build_scenario`),
+    the initial velocity the smallest joint velocity with the stance sole at rest
+    and the CoM at that velocity (:func:`contact_velocity`). The plan's
+    ``max_height`` is JVRC-1's reach on the foothold
+    (:func:`vhip.humanoid.kinematic.foothold_reach`).
+    """
+    from ...model import Contact
+    from ..ik import STANCE_SOLE
+    from ..kinematic import foothold_reach
+    from ..robot import SOLE_HALF_SIZES
+    from ..scenario import build_scenario
+
+    robot = physics.robot if physics is not None else None
+    if robot is None:
+        from ..robot import load_robot
+        from .model import ARMATURE
+
+        robot = load_robot(armature=ARMATURE)
+    scenario, _tasks, _offset = build_scenario(robot)
+    lift = np.array([0.0, 0.0, TILTED_LIFT])
+    base = scenario.contact
+    contact = Contact(base.position + lift, base.rotation, half_sizes=SOLE_HALF_SIZES)
+    if physics is None or not physics.foothold:
+        physics = build_model(
+            options.torque_limit, robot, Foothold(contact.position, contact.rotation, SOLE_HALF_SIZES)
+        )
+    q0 = scenario.q0.copy()
+    q0[2] += TILTED_LIFT
+    free = "l_sole" if STANCE_SOLE == "r_sole" else "r_sole"
+    poses = {STANCE_SOLE: (contact.position, contact.rotation), free: robot.frame_pose(q0, free)}
+    support = Support("tilted", (STANCE_SOLE,), (free,), poses)
+    com0 = robot.com(q0)
+    _leg, max_height = foothold_reach(robot, contact, com0)
+    if options.max_height is not None:
+        max_height = options.max_height
     limits = planning_limits(
         robot,
-        q,
+        q0,
         support.stance,
         physics.torque_limits,
-        options.target_height,
+        scenario.target_height,
+        max_height,
         DEFAULT_GRAVITY,
-        rest,
-        **kwargs,
+        contact.position,
+        **({} if options.cop_margin is None else {"cop_margin": options.cop_margin}),
     )
-    return Setup(physics, support, q, limits, options)
+    if options.plan_limits == "sole":
+        limits = sole_limits(limits, DEFAULT_GRAVITY)
+    v0 = contact_velocity(robot, q0, STANCE_SOLE, scenario.comd)
+    ready = replace(options, support="one", push=None, target_height=scenario.target_height)
+    return Setup(physics, support, q0, limits, ready, DEFAULT_GRAVITY, v0)
 
 
 def tilt(R: NDArray[np.float64]) -> float:
@@ -165,25 +282,41 @@ def point_mass_plan(
     out = np.zeros((steps + 1, 3))
     c, v = com.copy(), comd.copy()
     out[0] = c
+    ground = float(controller.region.position[2])
     for k in range(steps):
         controls = controller.compute(c, v)
         c, v = integrate(c, v, controls.cop, controls.lambda_i, CONTROL_PERIOD, gravity)
         out[k + 1] = c
+        if c[2] - ground < FALL_HEIGHT or np.linalg.norm(c - com) > 1.0:  # it fell: keep its last point
+            out[k + 2 :] = c
+            break
     return out
 
 
-def run(options: RunOptions, progress: bool | None = None, prepared: Setup | None = None) -> RunResult:
-    """Simulate one run (module docstring); a fall ends the run early and is a result, not an error."""
+def run(
+    options: RunOptions,
+    progress: bool | None = None,
+    prepared: Setup | None = None,
+    trace: list[dict[str, Any]] | None = None,
+) -> RunResult:
+    """Simulate one run (module docstring); a fall ends the run early and is a result, not an error.
+
+    ``trace``: a list that receives one dict per balance cycle (time, CoM state, plan, controls, the
+    QP's CoM acceleration), for diagnosis.
+    """
     mujoco = require("mujoco")
     ready = prepared if prepared is not None else setup(options)
+    if ready.options.scenario == "tilted":
+        options = replace(options, support="one", push=None, target_height=ready.options.target_height)
     physics, support, q0 = ready.physics, ready.support, ready.q0
     robot, m = physics.robot, physics.model
     g = ready.gravity
     d = mujoco.MjData(m)
-    physics.state.to_mujoco(q0, np.zeros(robot.model.nv), d.qpos, d.qvel)
+    v0 = ready.v0 if ready.v0 is not None else np.zeros(robot.model.nv)
+    physics.state.to_mujoco(q0, v0, d.qpos, d.qvel)
     mujoco.mj_forward(m, d)
-    balance = BalanceController(options.controller, ready.limits.limits, options.target_height, g, robot.mass)
-    planner = BalanceController(options.controller, ready.limits.limits, options.target_height, g, robot.mass)
+    balance = BalanceController(options.controller, ready.limits, options.target_height, g, robot.mass)
+    planner = BalanceController(options.controller, ready.limits, options.target_height, g, robot.mass)
     qp = WholeBodyQP(robot, physics.torque_limits, JOINT_DAMPING, (0.11, 0.045))
     pelvis = m.body("PELVIS_S").id
     sole_ids = {name: m.geom(name).id for name in ("r_sole", "l_sole")}
@@ -195,6 +328,8 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
     record_every = max(1, round(1.0 / (RECORD_FPS * TIMESTEP)))
     push_start = round(options.push_time / TIMESTEP) if options.push else -1
     push_steps = round(PUSH_DURATION / TIMESTEP)
+    # a run that starts moving (the tilted scenario) is planned from its first step
+    settle_steps = 0 if ready.v0 is not None else min(round(SETTLE_TIME / TIMESTEP), steps - 1)
     push_force = np.zeros(3)
     if options.push:
         push_force[:2] = robot.mass * np.asarray(options.push, dtype=float) / PUSH_DURATION
@@ -206,8 +341,11 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
     plan: NDArray | None = None
     plan_start = 0
     fell_at: float | None = None
+    ground = float(balance.region.position[2])
     balance.compute(balance.rest_point(), np.zeros(3))  # load the compiled solver before timing
     wall = time.perf_counter()
+    cpu = time.process_time()
+    velocity_before = np.zeros(3)
     for k in progress_bar(range(steps), total=steps, desc="physics", enabled=progress):
         t = k * TIMESTEP
         if k % qp_every == 0:
@@ -225,19 +363,45 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
             tau = result.tau
             physics.state.controls(tau, d.ctrl)
         if plan is None and (
-            (push_start < 0 and k == 0) or (push_start >= 0 and k == push_start + push_steps)
+            (push_start < 0 and k == settle_steps) or (push_start >= 0 and k == push_start + push_steps)
         ):
             plan_start = k
+            if push_start >= 0:
+                rec.push_velocity = (state.com_velocity - velocity_before).tolist()
+            planning, planning_cpu = time.perf_counter(), time.process_time()
             plan = point_mass_plan(
                 planner, state.com, state.com_velocity, (steps - k) // control_every + 1, g
             )
+            wall += time.perf_counter() - planning  # the plan is a metric, not part of the control loop
+            cpu += time.process_time() - planning_cpu
+        if k == push_start:
+            velocity_before = state.com_velocity.copy()
         d.xfrc_applied[pelvis, :3] = push_force if push_start <= k < push_start + push_steps else 0.0
         if k == 0:
-            initial_soles = {name: d.geom_xpos[i].copy() for name, i in sole_ids.items()}
-        if k % control_every == 0 and plan is not None:
-            rec.deviation = max(
-                rec.deviation, float(np.linalg.norm(state.com - plan[(k - plan_start) // control_every]))
+            initial_soles = {
+                name: (d.geom_xpos[i].copy(), d.geom_xmat[i].reshape(3, 3).copy())
+                for name, i in sole_ids.items()
+            }
+        if trace is not None and k % control_every == 0:
+            trace.append(
+                {
+                    "t": t,
+                    "com": state.com.copy(),
+                    "comd": state.com_velocity.copy(),
+                    "plan": None if plan is None else plan[(k - plan_start) // control_every].copy(),
+                    "cop": np.array(controls.cop),
+                    "lambda": controls.lambda_i,
+                    "fallback": controls.fallback is not None,
+                    "com_acc_target": com_acc.copy(),
+                    "com_acc_qp": result.com_acceleration.copy(),
+                    "tau_ratio": float(np.max(np.abs(tau) / physics.torque_limits)),
+                }
             )
+        if k % control_every == 0 and plan is not None:
+            ref = plan[(k - plan_start) // control_every]
+            rec.deviation = max(rec.deviation, float(np.linalg.norm(state.com - ref)))
+            rec.com_height_max = max(rec.com_height_max, float(state.com[2] - ground))
+            rec.plan_height_max = max(rec.plan_height_max, float(ref[2] - ground))
         rec.step(d, m, physics, support, sole_ids, initial_soles, pelvis)
         if k % record_every == 0 and options.record:
             ref = (
@@ -251,8 +415,10 @@ def run(options: RunOptions, progress: bool | None = None, prepared: Setup | Non
                 break
         mujoco.mj_step(m, d)
     elapsed = time.perf_counter() - wall
+    cpu_time = time.process_time() - cpu
     simulated = (k + 1) * TIMESTEP
     metrics = rec.metrics(options, physics, balance, fell_at, simulated, elapsed, ready)
+    metrics["real_time_factor_cpu"] = simulated / cpu_time if cpu_time > 0 else None
     polygon = ready.limits.point_mass_region.world_vertices
     return RunResult(metrics, frames, polygon, physics)
 
@@ -265,6 +431,9 @@ class _Recorder:
         self.stabilizer_times: list[float] = []
         self.qp_failures = 0
         self.deviation = 0.0
+        self.push_velocity: list[float] | None = None
+        self.com_height_max = 0.0
+        self.plan_height_max = 0.0
         self.torque_ratio = 0.0
         self.slip = 0.0
         self.sole_tilt = 0.0
@@ -290,8 +459,11 @@ class _Recorder:
         self.sole_tilt = 0.0
         for name in support.stance:
             i = sole_ids[name]
-            self.slip = max(self.slip, float(np.linalg.norm((d.geom_xpos[i] - initial[name])[:2])))
-            self.sole_tilt = max(self.sole_tilt, tilt(d.geom_xmat[i].reshape(3, 3)))
+            p0, R0 = initial[name]
+            shift = d.geom_xpos[i] - p0
+            shift -= (shift @ R0[:, 2]) * R0[:, 2]  # in the sole's initial plane
+            self.slip = max(self.slip, float(np.linalg.norm(shift)))
+            self.sole_tilt = max(self.sole_tilt, tilt(R0.T @ d.geom_xmat[i].reshape(3, 3)))
         self.sole_tilt_max = max(self.sole_tilt_max, self.sole_tilt)
         self.pelvis_tilt = tilt(d.xmat[pelvis].reshape(3, 3))
         if d.ncon:
@@ -328,6 +500,7 @@ class _Recorder:
             "controller": options.controller,
             "push": list(options.push) if options.push else None,
             "push_time": options.push_time if options.push else None,
+            "push_velocity_measured": self.push_velocity,
             "torque_limit": float(physics.torque_limits.max()),
             "duration": simulated,
             "fell": fell,
@@ -343,8 +516,9 @@ class _Recorder:
             "real_time_factor": simulated / elapsed,
             "self_collision": self.self_collision,
             "self_collision_pairs": sorted(["/".join(p) for p in self.collision_pairs]),
-            "fallback_cycles": len(balance.fallbacks),
-            "fallback_first_time": balance.fallbacks[0].time if balance.fallbacks else None,
+            "fallback_cycles": len(balance.fallback_times),
+            "fallback_first_time": balance.fallback_times[0] if balance.fallback_times else None,
+            "fallback_reason": balance.fallback_reason,
             "qp_failures": self.qp_failures,
             "stabilizer_solve_time_mean": float(stab.mean()) if stab.size else None,
             "stabilizer_solve_time_max": float(stab.max()) if stab.size else None,
@@ -355,6 +529,10 @@ class _Recorder:
             "cop_region": limits.cop_region.world_vertices.round(5).tolist(),
             "rest_cop": limits.cop_region.position.round(5).tolist(),
             "target_height": options.target_height,
+            "max_height": ready.limits.max_height,
+            "cop_margin": ready.limits.cop_margin,
+            "com_height_max": self.com_height_max,
+            "plan_height_max": self.plan_height_max,
             "mass": physics.robot.mass,
         }
 

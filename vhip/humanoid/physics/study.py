@@ -17,9 +17,11 @@ import json
 import math
 import os
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any, NamedTuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 from ...control import DCMController, Stabilizer3D
 from ...exceptions import NoSolutionFound
@@ -35,6 +37,7 @@ DIRECTIONS = {
     },
     "two": {"forward": (1.0, 0.0), "lateral": (0.0, 1.0), "45 deg": (math.sqrt(0.5), math.sqrt(0.5))},
 }
+SUPPORT_NAMES = {"one": "one foot", "two": "two feet"}
 MAX_SLIP = 5e-3
 MAX_TILT = math.radians(2.0)
 PUSH_TIME = 0.3
@@ -43,13 +46,24 @@ UPPER = 1.2
 
 
 class Cell(NamedTuple):
-    """One cell of the table: largest push recovered [m/s] and the run at that push."""
+    """One cell of the table.
+
+    Attributes:
+        support, direction, controller: The cell.
+        limit: Largest push the robot recovers from [m/s].
+        point_mass: Largest push the paper's point mass recovers from [m/s] (full sole, [0.1 g, 2 g],
+            no height limit, no CoP margin).
+        plan: Largest push the same controller recovers from on the exact pendulum within the robot's
+            planning limits (CoP region, stiffness bounds, reach, margin) [m/s].
+        metrics: The robot's run at ``limit`` (None if no push was recovered).
+    """
 
     support: str
     direction: str
     controller: str
     limit: float
     point_mass: float
+    plan: float
     metrics: dict[str, Any] | None
 
 
@@ -77,6 +91,33 @@ def recovered(m: dict[str, Any]) -> bool:
     )
 
 
+def pendulum_recovers(
+    controller: Any, rest: NDArray, velocity: tuple[float, float], duration: float = 4.0
+) -> bool:
+    """Whether the exact pendulum under ``controller`` (10 ms cycles) comes to rest after the push."""
+    gravity = controller.gravity
+    c, v = rest.copy(), np.array([velocity[0], velocity[1], 0.0])
+    for _ in range(int(duration / 0.01)):
+        try:
+            controls = controller.compute(c, v)
+        except NoSolutionFound:
+            return False
+        if controls.fallback is not None:
+            return False  # no capture plan: the point mass counts as fallen
+        c, v = integrate(c, v, controls.cop, controls.lambda_i, 0.01, gravity)
+        if c[2] - rest[2] < -0.3:
+            return False
+    return bool(np.linalg.norm(c - rest) < 0.01 and np.linalg.norm(v) < 0.02)
+
+
+def point_mass_controller(kind: str, region: Any, height: float, gravity: float = DEFAULT_GRAVITY) -> Any:
+    """The paper's point mass: full support polygon, [0.1 g, 2 g], no height limit, no CoP margin."""
+    lo, hi = 0.1 * gravity, 2.0 * gravity
+    if kind == "vhip":
+        return Stabilizer3D(region, height, lo, hi, gravity=gravity, cop_gain="adaptive", cop_margin=0.0)
+    return DCMController(region, height, lo, hi, gravity=gravity, cop_margin=0.0)
+
+
 def point_mass_recovers(
     kind: str,
     region: Any,
@@ -85,54 +126,62 @@ def point_mass_recovers(
     gravity: float = DEFAULT_GRAVITY,
     duration: float = 4.0,
 ) -> bool:
-    """Whether the point mass (exact pendulum, 10 ms cycles) comes to rest after the push."""
-    lo, hi = 0.1 * gravity, 2.0 * gravity
-    if kind == "vhip":
-        controller = Stabilizer3D(region, height, lo, hi, gravity=gravity, cop_gain="adaptive")
-    else:
-        controller = DCMController(region, height, lo, hi, gravity=gravity)
+    """Whether the paper's point mass (:func:`point_mass_controller`) comes to rest after the push."""
     rest = region.position + np.array([0.0, 0.0, height])
-    c, v = rest.copy(), np.array([velocity[0], velocity[1], 0.0])
-    for _ in range(int(duration / 0.01)):
-        try:
-            controls = controller.compute(c, v)
-        except NoSolutionFound:
-            return False
-        c, v = integrate(c, v, controls.cop, controls.lambda_i, 0.01, gravity)
-        if c[2] - region.position[2] < 0.3:
-            return False
-    return bool(np.linalg.norm(c - rest) < 0.01 and np.linalg.norm(v) < 0.02)
+    return pendulum_recovers(point_mass_controller(kind, region, height, gravity), rest, velocity, duration)
 
 
 def robot_limit(
-    prepared: Any, controller: str, unit: tuple[float, float], torque_limit: float | None, iterations: int
+    prepared: Any,
+    controller: str,
+    unit: tuple[float, float],
+    torque_limit: float | None,
+    iterations: int,
+    upper: float = UPPER,
 ) -> tuple[float, dict[str, Any] | None]:
     """Largest push [m/s] along ``unit`` the robot recovers from, and the metrics of that run."""
-    from .simulate import RunOptions, run
+    from .simulate import run
 
     runs: dict[float, dict[str, Any]] = {}
 
     def success(speed: float) -> bool:
-        options = RunOptions(
-            support=prepared.options.support,
+        options = replace(
+            prepared.options,
             controller=controller,
             push_time=PUSH_TIME,
             push=(speed * unit[0], speed * unit[1]),
             duration=PUSH_TIME + RECOVERY_TIME,
             torque_limit=torque_limit,
+            record=False,
         )
         runs[speed] = run(options, progress=False, prepared=prepared).metrics
         return recovered(runs[speed])
 
-    limit = bisect(success, UPPER, iterations)
+    limit = bisect(success, upper, iterations)
     return limit, runs.get(limit)
 
 
 def point_mass_limit(controller: str, region: Any, height: float, unit: tuple[float, float]) -> float:
-    """Largest push [m/s] along ``unit`` the point mass recovers from (to 3 / 2^8 m/s)."""
+    """Largest push [m/s] along ``unit`` the paper's point mass recovers from (to 3 / 2^8 m/s)."""
     return bisect(
         lambda s: point_mass_recovers(controller, region, height, (s * unit[0], s * unit[1])), 3.0, 8
     )
+
+
+def plan_limit(prepared: Any, controller: str, unit: tuple[float, float]) -> float:
+    """Largest push [m/s] along ``unit`` the controller recovers from on the exact pendulum within the
+    robot's planning limits (what the plan allows; the robot then has to track it)."""
+    from .balance import BalanceController
+
+    balance = BalanceController(
+        controller,
+        prepared.limits,
+        prepared.options.target_height,
+        prepared.gravity,
+        prepared.physics.robot.mass,
+    )
+    rest = balance.rest_point()
+    return bisect(lambda s: pendulum_recovers(balance.controller, rest, (s * unit[0], s * unit[1])), 3.0, 8)
 
 
 def study(
@@ -142,49 +191,64 @@ def study(
     supports: tuple[str, ...] = ("one", "two"),
     controllers: tuple[str, ...] = ("vhip", "dcm"),
     log: Callable[[str], None] = print,
+    directions: tuple[str, ...] | None = None,
+    **options: Any,
 ) -> list[Cell]:
-    """Run the bisections (``quick``: 4 iterations instead of 6); returns the table's cells."""
+    """Run the bisections (``quick``: 4 iterations instead of 7); returns the table's cells.
+
+    The robot's bisection searches [0, min(1.2, 1.5 x plan limit + 0.05)] m/s (resolution about
+    5 mm/s with 7 iterations): the robot tracks its plan, so its limit lies near the plan's.
+
+    ``directions`` restricts the directions (None: all of :data:`DIRECTIONS`); other keywords
+    are :class:`~vhip.humanoid.physics.simulate.RunOptions` fields (e.g. ``target_height``).
+    """
     from .model import build_model
     from .simulate import RunOptions, setup
 
-    iterations = 4 if quick else 6
+    iterations = 4 if quick else 7
     physics = build_model(torque_limit)
     cells = []
     for support in supports:
-        prepared = setup(RunOptions(support=support), physics)
+        prepared = setup(RunOptions(support=support, torque_limit=torque_limit, **options), physics)
         region = prepared.limits.point_mass_region
         height = prepared.options.target_height
         for direction, unit in DIRECTIONS[support].items():
+            if directions is not None and direction not in directions:
+                continue
             for controller in controllers:
-                limit, metrics = robot_limit(prepared, controller, unit, torque_limit, iterations)
+                pl = plan_limit(prepared, controller, unit)
+                upper = min(UPPER, 1.5 * pl + 0.05)  # the robot tracks the plan: search near its limit
+                limit, metrics = robot_limit(prepared, controller, unit, torque_limit, iterations, upper)
                 pm = point_mass_limit(controller, region, height, unit)
-                cell = Cell(support, direction, controller, limit, pm, metrics)
+                cell = Cell(support, direction, controller, limit, pm, pl, metrics)
                 log(
                     f"{support} foot, {direction:8s} {controller:4s}: robot {limit:.3f} m/s, "
-                    f"point mass {pm:.3f} m/s"
+                    f"plan {pl:.3f} m/s, point mass {pm:.3f} m/s"
                 )
                 cells.append(cell)
     return cells
 
 
 def table(cells: list[Cell]) -> str:
-    """Markdown table of the study."""
+    """Markdown table of the study: robot / plan within the robot's limits / the paper's point mass."""
     lines = [
-        "| support, direction | vhip (point mass) | DCM peer (point mass) "
-        "| vhip at its limit: peak torque, CoM vs plan |",
+        "| support, direction | vhip: robot / plan / point mass | DCM peer: robot / plan / point mass "
+        "| vhip at its limit: peak torque, CoM vs plan, tilt, slip |",
         "| --- | --- | --- | --- |",
     ]
     keys = sorted({(c.support, c.direction) for c in cells}, key=lambda k: (k[0] != "one", k[1]))
     for support, direction in keys:
         row = {c.controller: c for c in cells if (c.support, c.direction) == (support, direction)}
-        text = [f"{support} foot{'' if support == 'one' else 's'}, {direction}"]
+        text = [f"{SUPPORT_NAMES[support]}, {direction}"]
         for name in ("vhip", "dcm"):
             c = row.get(name)
-            text.append("–" if c is None else f"{c.limit:.2f} ({c.point_mass:.2f})")
+            text.append("–" if c is None else f"{c.limit:.3f} / {c.plan:.3f} / {c.point_mass:.3f}")
         v = row.get("vhip")
         if v is not None and v.metrics:
+            m = v.metrics
             text.append(
-                f"{v.metrics['peak_torque_ratio'] * 100:.0f}%, {v.metrics['com_deviation_max'] * 1e3:.0f} mm"
+                f"{m['peak_torque_ratio'] * 100:.0f}%, {m['com_deviation_max'] * 1e3:.1f} mm, "
+                f"{math.degrees(m['sole_tilt_max']):.2f} deg, {m['sole_slip_max'] * 1e3:.1f} mm"
             )
         else:
             text.append("–")
@@ -208,7 +272,7 @@ def save(cells: list[Cell], folder: str) -> list[str]:
 
 
 def figure(cells: list[Cell], path: str) -> str:
-    """Bar chart of the limits (robot and point mass, per controller)."""
+    """Bar chart of the largest push per cell: robot, plan within its limits, paper's point mass."""
     from ..._optional import require
 
     require("matplotlib")
@@ -219,21 +283,30 @@ def figure(cells: list[Cell], path: str) -> str:
 
     labels = sorted({(c.support, c.direction) for c in cells}, key=lambda k: (k[0] != "one", k[1]))
     x = np.arange(len(labels))
-    fig, ax = plt.subplots(figsize=(9, 4))
+    fig, ax = plt.subplots(figsize=(10, 4.2))
+    width = 0.13
+    series = (("limit", "JVRC-1 in MuJoCo", 1.0), ("plan", "plan in the robot's limits", 0.55),
+              ("point_mass", "paper's point mass", 0.25))  # fmt: skip
     for i, (name, colour) in enumerate((("vhip", "tab:blue"), ("dcm", "tab:orange"))):
-        robot = [
-            next((c.limit for c in cells if (c.support, c.direction) == k and c.controller == name), 0.0)
-            for k in labels
-        ]
-        mass = [
-            next((c.point_mass for c in cells if (c.support, c.direction) == k and c.controller == name), 0.0)
-            for k in labels
-        ]
-        ax.bar(x + (i - 0.5) * 0.38, mass, 0.36, color=colour, alpha=0.3, label=f"{name}, point mass")
-        ax.bar(x + (i - 0.5) * 0.38, robot, 0.36, color=colour, label=f"{name}, JVRC-1 in MuJoCo")
-    ax.set_xticks(x, [f"{s}: {d}" for s, d in labels], rotation=20)
+        for j, (field, text, alpha) in enumerate(series):
+            values = [
+                next(
+                    (
+                        getattr(c, field)
+                        for c in cells
+                        if (c.support, c.direction) == k and c.controller == name
+                    ),
+                    0.0,
+                )
+                for k in labels
+            ]
+            offset = (3 * i + j - 2.5) * width
+            ax.bar(x + offset, values, width, color=colour, alpha=alpha, label=f"{name}: {text}")
+    ax.set_xticks(x, [f"{SUPPORT_NAMES[s]}: {d}" for s, d in labels], rotation=20)
     ax.set_ylabel("largest push recovered [m/s]")
-    ax.legend(fontsize=8)
+    ax.set_title("JVRC-1, 100 N m: largest push recovered without stepping")
+    ax.legend(fontsize=7, ncol=2)
+    ax.grid(axis="y", alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
