@@ -23,7 +23,8 @@ FORK = textwrap.dedent(
 
     def cycle(k):
         foot = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
-        return vhip.Stabilizer3D(foot, 0.8, 0.981, 19.62).compute([-0.1, 0, 0.8], [0.35 + 0.01 * k, 0, 0]).lambda_i
+        ctrl = vhip.Stabilizer3D(foot, 0.8, 0.981, 19.62)
+        return ctrl.compute([-0.1, 0, 0.8], [0.35 + 0.01 * k, 0, 0]).lambda_i
 
     if __name__ == "__main__":
         parent = [batch(k) for k in range(3)], [cycle(k) for k in range(3)]  # the parent used every kernel
