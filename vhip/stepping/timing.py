@@ -1,0 +1,475 @@
+r"""Step time from Appendix B: when :math:`\sqrt{\varphi(s)}` falls to :math:`\beta = \alpha \omega_i`.
+
+On segment :math:`[s_j, s_{j+1}]`, :math:`\varphi(s) = \varphi_j + \lambda_j
+(s^2 - s_j^2)` and :math:`\dot{s} = -\sqrt{\varphi(s)}`, so the time spent
+from :math:`s_{j+1}` down to :math:`s` is (53)
+
+.. math::
+
+    \frac{1}{\sqrt{\lambda_j}} \log \frac{\sqrt{\varphi_{j+1}} + \sqrt{\lambda_j} s_{j+1}}
+    {\sqrt{\varphi(s)} + \sqrt{\lambda_j} s}.
+
+The switch happens in the segment :math:`m` with :math:`\varphi_m \leq
+\beta^2 \leq \varphi_{m+1}`, at :math:`s_{sw} = \sqrt{s_m^2 + (\beta^2 -
+\varphi_m) / \lambda_m}`, and the step time is
+
+.. math::
+
+    t_{sw} = \int_{s_{sw}}^1 \frac{ds}{\sqrt{\varphi(s)}} = \sum_{j > m} T_j + T_m(s_{sw}),
+
+(infinite for :math:`\beta = 0`: no step). :class:`vhip.CaptureSolution`
+evaluates the same formula (53) on NumPy arrays (``t_from_s``); this is its
+compiled form for the kernels.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import jit, warmup
+from ..problem.boundedness import boundedness_residual_scaled
+from ..problem.polytope import extreme_points, fill_rows, linear_status
+from ..problem.status import Code
+from .core import beta_range
+
+
+@jit(inline="always")
+def segment_time(phi_lo: float, phi_hi: float, s_lo: float, s_hi: float, lam: float) -> float:
+    r"""Time [s] from :math:`s_{hi}` down to :math:`s_{lo}` on a segment of stiffness ``lam``, Eq. (53)."""
+    w = math.sqrt(lam)
+    return math.log((math.sqrt(phi_hi) + w * s_hi) / (math.sqrt(phi_lo) + w * s_lo)) / w
+
+
+@jit(inline="always")
+def switch_time(phi, s, beta: float) -> tuple[float, float]:
+    r"""Step time :math:`t_{sw}` [s] and switch parameter :math:`s_{sw}` of a profile (module docstring).
+
+    Args:
+        phi: :math:`\varphi_0 = 0, \dots, \varphi_N` [s^-2].
+        s: Grid :math:`s_0, \dots, s_N`.
+        beta: :math:`\beta = \alpha \omega_i \in [0, \sqrt{\varphi_N}]` [s^-1].
+
+    Returns:
+        ``(t_sw, s_sw)``; ``(inf, 0)`` for :math:`\beta \leq 0`.
+    """
+    n = phi.shape[0] - 1
+    if not beta > 0.0:
+        return math.inf, 0.0
+    b2 = beta * beta
+    if b2 >= phi[n]:
+        return 0.0, 1.0
+    total = 0.0
+    m = n - 1
+    while m > 0 and phi[m] > b2:
+        lam = (phi[m + 1] - phi[m]) / (s[m + 1] * s[m + 1] - s[m] * s[m])
+        total += segment_time(phi[m], phi[m + 1], s[m], s[m + 1], lam)
+        m -= 1
+    lam = (phi[m + 1] - phi[m]) / (s[m + 1] * s[m + 1] - s[m] * s[m])
+    s_sw = math.sqrt(s[m] * s[m] + (b2 - phi[m]) / lam)
+    total += segment_time(b2, phi[m + 1], s_sw, s[m + 1], lam)
+    return total, s_sw
+
+
+# Latest step: the 1-D search of the minimum-swing-time verdict -------------------------------------
+
+SCAN_POINTS = 24
+"""Samples of omega_i of the latest-step search before its golden-section refinement."""
+
+GOLDEN_ITERATIONS = 40
+"""Golden-section iterations of the latest-step search (bracket shrunk by 0.618^40 ~ 4e-9)."""
+
+BETA_ITERATIONS = 24
+r"""Golden-section iterations over :math:`\beta` at each :math:`\omega_i` (step down only)."""
+
+ROOT_TOLERANCE = 1e-13
+"""|h - h_target| [s] accepted by the root of each profile family."""
+
+_INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+@jit(inline="always")
+def _split_profile(lo, hi, a, b, p, top, stiff, phi):
+    """Profile with phi_{a+1} = p: rows a+1..b-1 at their lower bounds, row b free up to phi_{b+1} = top, rows
+    above at their upper bounds; below, the stiffest (``stiff``) or the softest profile of the rows 0..a ending at p.
+    """
+    n = lo.shape[0] - 1
+    phi[0] = 0.0
+    fwd_lo = 0.0
+    fwd_hi = 0.0
+    for j in range(1, a + 2):
+        fwd_lo += lo[j - 1]
+        fwd_hi += hi[j - 1]
+        phi[j] = fwd_hi if stiff else fwd_lo
+    back_lo = p
+    back_hi = p
+    for j in range(a + 1, 0, -1):
+        if stiff:
+            phi[j] = min(phi[j], back_lo)
+        else:
+            phi[j] = max(phi[j], back_hi)
+        back_lo -= lo[j - 1]
+        back_hi -= hi[j - 1]
+    phi[a + 1] = p
+    for j in range(a + 1, b):
+        phi[j + 1] = phi[j] + lo[j]
+    phi[b + 1] = top
+    for j in range(b + 1, n):
+        phi[j + 1] = phi[j] + hi[j]
+
+
+@jit(inline="always")
+def _residual(phi, delta, zg, zdg, target):
+    return boundedness_residual_scaled(phi, delta, zg, zdg) - target
+
+
+@jit(inline="always")
+def _family_profile(lo, hi, a, b, x, rest, family, phi):
+    """Profile whose increments are at bounds except rows a (= x) and b (= rest - x), a < b.
+
+    Family 0: upper bounds below a and above b, lower bounds between; family 1: the mirror.
+    """
+    n = lo.shape[0] - 1
+    acc = 0.0
+    phi[0] = 0.0
+    for r in range(n):
+        if r == a:
+            d = x
+        elif r == b:
+            d = rest - x
+        elif r < a or r > b:
+            d = hi[r] if family == 0 else lo[r]
+        else:
+            d = lo[r] if family == 0 else hi[r]
+        acc += d
+        phi[r + 1] = acc
+
+
+@jit(inline="always")
+def _family_root(lo, hi, a, b, family, s, delta, zg, zdg, target, phi):
+    """Profile of a family with h = ``target`` (exact root: h decreases along it); False if none."""
+    n = lo.shape[0] - 1
+    rest = hi[n]
+    for r in range(n):
+        if r != a and r != b:
+            if r < a or r > b:
+                rest -= hi[r] if family == 0 else lo[r]
+            else:
+                rest -= lo[r] if family == 0 else hi[r]
+    x_lo = max(lo[a], rest - hi[b])
+    x_hi = min(hi[a], rest - lo[b])
+    if x_lo > x_hi:
+        return False
+    _family_profile(lo, hi, a, b, x_lo, rest, family, phi)
+    f_lo = _residual(phi, delta, zg, zdg, target)
+    _family_profile(lo, hi, a, b, x_hi, rest, family, phi)
+    f_hi = _residual(phi, delta, zg, zdg, target)
+    if f_lo < 0.0 or f_hi > 0.0:
+        return False
+    t_lo, t_hi = x_lo, x_hi
+    x = x_hi if f_hi == 0.0 else x_lo
+    side = 0
+    if f_lo != 0.0 and f_hi != 0.0:
+        for _ in range(80):
+            x = (t_lo * f_hi - t_hi * f_lo) / (f_hi - f_lo)
+            _family_profile(lo, hi, a, b, x, rest, family, phi)
+            f = _residual(phi, delta, zg, zdg, target)
+            if abs(f) <= ROOT_TOLERANCE or t_hi - t_lo <= 1e-15 * (1.0 + abs(t_hi)):
+                break
+            if f > 0.0:
+                t_lo, f_lo = x, f
+                if side == 1:
+                    f_hi *= 0.5
+                side = 1
+            else:
+                t_hi, f_hi = x, f
+                if side == -1:
+                    f_lo *= 0.5
+                side = -1
+    _family_profile(lo, hi, a, b, x, rest, family, phi)
+    return True
+
+
+@jit
+def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff):
+    r"""Latest step time at a fixed :math:`\omega_i` (rows ``lo``/``hi`` with row N fixed) and :math:`\beta`.
+
+    Maximises :math:`t_{sw}(\varphi, \beta)` over the profiles of the
+    polytope with :math:`h(\varphi) = ` ``target`` of the family: for two
+    segments :math:`a < b`, the stiffnesses of segments :math:`a + 1..b - 1`
+    at :math:`\lambda_{\min}`, segment :math:`b` free, the segments above at
+    :math:`\lambda_{\max}`, and below :math:`s_{a+1}` any profile of the
+    polytope (it does not change :math:`t_{sw}` when the switch lies above
+    :math:`s_{a+1}`, only :math:`h`). The smallest :math:`\varphi_{a+1}` that
+    the stiffest lower profile allows is found by an exact root (h decreases
+    in it), then the lower profile is softened until :math:`h = ` ``target``.
+    This is the structure of the maximisers found by multi-start IPOPT
+    (a plateau at :math:`\lambda_{\min}` around the switch, a fast drop before it).
+    Two further families (:func:`_family_profile`: bounds except two segments) are tried too.
+
+    Returns:
+        The latest step time [s], or ``-1`` when no profile of the family
+        satisfies :math:`h = ` ``target`` (``best`` then holds garbage).
+    """
+    n = lo.shape[0] - 1
+    total = phi.shape[0]
+    best_t = -1.0
+    omega2 = hi[n]
+    for b in range(1, n):
+        top = omega2
+        for r in range(b + 1, n):
+            top -= hi[r]
+        for a in range(b):
+            low_sum = 0.0
+            for r in range(a + 1, b):
+                low_sum += lo[r]
+            reach_lo = 0.0
+            reach_hi = 0.0
+            for r in range(a + 1):
+                reach_lo += lo[r]
+                reach_hi += hi[r]
+            p_lo = max(reach_lo, top - hi[b] - low_sum)
+            p_hi = min(reach_hi, top - lo[b] - low_sum)
+            if p_lo > p_hi:
+                continue
+            _split_profile(lo, hi, a, b, p_lo, top, True, phi)
+            f_lo = _residual(phi, delta, zg, zdg, target)
+            p = p_lo
+            if f_lo > 0.0:
+                _split_profile(lo, hi, a, b, p_hi, top, True, phi)
+                f_hi = _residual(phi, delta, zg, zdg, target)
+                if f_hi > 0.0:
+                    continue
+                t_lo, t_hi = p_lo, p_hi
+                p = p_hi
+                side = 0
+                for _ in range(80):
+                    if f_hi == f_lo:
+                        break
+                    p = (t_lo * f_hi - t_hi * f_lo) / (f_hi - f_lo)
+                    _split_profile(lo, hi, a, b, p, top, True, phi)
+                    f = _residual(phi, delta, zg, zdg, target)
+                    if abs(f) <= ROOT_TOLERANCE or t_hi - t_lo <= 1e-15 * (1.0 + abs(t_hi)):
+                        break
+                    if f > 0.0:
+                        t_lo, f_lo = p, f
+                        if side == 1:
+                            f_hi *= 0.5
+                        side = 1
+                    else:
+                        t_hi, f_hi = p, f
+                        if side == -1:
+                            f_lo *= 0.5
+                        side = -1
+                if f > ROOT_TOLERANCE:
+                    p = t_hi
+            _split_profile(lo, hi, a, b, p, top, True, phi)
+            _split_profile(lo, hi, a, b, p, top, False, soft)
+            if _residual(soft, delta, zg, zdg, target) < -ROOT_TOLERANCE:
+                continue
+            for i in range(total):
+                stiff[i] = phi[i]
+            root_between(soft, stiff, delta, zg, zdg, target, phi)
+            t, _ = switch_time(phi, s, beta)
+            if t > best_t:
+                best_t = t
+                for i in range(total):
+                    best[i] = phi[i]
+    for family in range(2):
+        for a in range(n - 1):
+            for b in range(a + 1, n):
+                if _family_root(lo, hi, a, b, family, s, delta, zg, zdg, target, phi):
+                    t, _ = switch_time(phi, s, beta)
+                    if t > best_t:
+                        best_t = t
+                        for i in range(total):
+                            best[i] = phi[i]
+    return best_t
+
+
+@jit
+def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
+    """Point of the segment [phi_a, phi_b] (phi_b >= phi_a) where h = ``target``, or the closer end.
+
+    h decreases along the segment; Illinois iterations to :data:`ROOT_TOLERANCE`. Returns h - target there.
+    """
+    n = phi_a.shape[0]
+    for i in range(n):
+        out[i] = phi_a[i]
+    f_lo = _residual(out, delta, zg, zdg, target)
+    if f_lo <= 0.0:
+        return f_lo
+    for i in range(n):
+        out[i] = phi_b[i]
+    f_hi = _residual(out, delta, zg, zdg, target)
+    if f_hi >= 0.0:
+        return f_hi
+    t_lo, t_hi = 0.0, 1.0
+    side = 0
+    f = f_hi
+    for _ in range(100):
+        t = (t_lo * f_hi - t_hi * f_lo) / (f_hi - f_lo)
+        for i in range(n):
+            out[i] = phi_a[i] + t * (phi_b[i] - phi_a[i])
+        f = _residual(out, delta, zg, zdg, target)
+        if abs(f) <= ROOT_TOLERANCE or t_hi - t_lo < 1e-16:
+            break
+        if f > 0.0:
+            t_lo, f_lo = t, f
+            if side == 1:
+                f_hi *= 0.5
+            side = 1
+        else:
+            t_hi, f_hi = t, f
+            if side == -1:
+                f_lo *= 0.5
+            side = -1
+    return f
+
+
+@jit
+def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
+    r"""Latest step time [s] at a fixed :math:`\omega_i`, its :math:`\beta`, and the profile in ``best``.
+
+    :math:`\beta` is the smallest the stance rows allow (a later switch, and
+    on flat ground or up a step also no stiffer profile), or for a step down
+    (:math:`\Delta_h < 0`, where a larger :math:`\beta` allows a softer
+    profile) the best of a golden-section search over the allowed range.
+    Returns ``(-1, 0)`` when no profile exists at this :math:`\omega_i`
+    (exact: the polytope with :math:`\varphi_N = \omega_i^2` and the range
+    of :math:`h` over it, :func:`vhip.problem.polytope.verdict`).
+    """
+    cx, cy, vx, vy, zbar, zbar_d, dh = st
+    n = grid.shape[1] - 1
+    s = grid[0]
+    delta = grid[1, :n]
+    g = limits.gravity
+    fill_rows(delta, limits.lambda_min, limits.lambda_max, g, limits.z_low, limits.z_high, omega, omega, lo, hi)
+    if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
+        return -1.0, 0.0
+    b_lo, b_hi = beta_range(rows, nv, cx, cy, vx, vy, omega)
+    if b_lo > b_hi:
+        return -1.0, 0.0
+    phi_min = work[0]
+    phi_max = work[1]
+    phi = work[2]
+    extreme_points(lo, hi, phi_min, phi_max)
+    zg = zbar / g
+    zdg = zbar_d / g
+    h_soft = boundedness_residual_scaled(phi_min, delta, zg, zdg)
+    h_stiff = boundedness_residual_scaled(phi_max, delta, zg, zdg)
+
+    def at(beta):
+        target = -dh * beta / g
+        if h_stiff > target + ROOT_TOLERANCE or h_soft < target - ROOT_TOLERANCE:
+            return -1.0
+        t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5])
+        root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
+        t_seg, _ = switch_time(phi, s, beta)
+        if t_seg > t:
+            t = t_seg
+            for i in range(n + 1):
+                work[3, i] = phi[i]
+        return t
+
+    if dh >= 0.0 or b_hi - b_lo <= 0.0:
+        t = at(b_lo)
+        for i in range(n + 1):
+            best[i] = work[3, i]
+        return t, b_lo
+    # step down: golden section over beta
+    a, b = b_lo, b_hi
+    best_t, best_beta = at(b_lo), b_lo
+    for i in range(n + 1):
+        best[i] = work[3, i]
+    x1 = b - _INV_PHI * (b - a)
+    x2 = a + _INV_PHI * (b - a)
+    f1, f2 = at(x1), at(x2)
+    for _ in range(BETA_ITERATIONS):
+        if f1 >= f2:
+            b, x2, f2 = x2, x1, f1
+            x1 = b - _INV_PHI * (b - a)
+            f1 = at(x1)
+        else:
+            a, x1, f1 = x1, x2, f2
+            x2 = a + _INV_PHI * (b - a)
+            f2 = at(x2)
+    for beta in (x1, x2, b_hi):
+        t = at(beta)
+        if t > best_t:
+            best_t, best_beta = t, beta
+            for i in range(n + 1):
+                best[i] = work[3, i]
+    return best_t, best_beta
+
+
+@jit
+def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best):
+    r"""Latest step time over :math:`\omega_i \in [w_{lo}, w_{hi}]`: scan, then golden section.
+
+    Returns:
+        ``(t_latest, omega_i, beta)`` [s, s^-1, s^-1] with the profile in
+        ``best`` (N + 1 values); ``t_latest = -1`` when no one-step plan exists.
+    """
+    n = grid.shape[1] - 1
+    lo = np.empty(n + 1)
+    hi = np.empty(n + 1)
+    work = np.empty((6, n + 1))
+    cand = np.empty(n + 1)
+    best_t, best_w, best_b = -1.0, 0.0, 0.0
+    if not w_lo <= w_hi:
+        return best_t, best_w, best_b
+    ts = np.empty(SCAN_POINTS)
+    ws = np.empty(SCAN_POINTS)
+    k_best = -1
+    for k in range(SCAN_POINTS):
+        w = w_lo + (w_hi - w_lo) * k / (SCAN_POINTS - 1) if SCAN_POINTS > 1 else w_lo
+        ws[k] = w
+        t, beta = latest_at_omega(w, rows, nv, st, limits, grid, lo, hi, work, cand)
+        ts[k] = t
+        if t > best_t:
+            best_t, best_w, best_b, k_best = t, w, beta, k
+            for i in range(n + 1):
+                best[i] = cand[i]
+    if k_best < 0 or best_t == math.inf:
+        return best_t, best_w, best_b
+    a = ws[max(k_best - 1, 0)]
+    b = ws[min(k_best + 1, SCAN_POINTS - 1)]
+    x1 = b - _INV_PHI * (b - a)
+    x2 = a + _INV_PHI * (b - a)
+    f1, b1 = latest_at_omega(x1, rows, nv, st, limits, grid, lo, hi, work, cand)
+    if f1 > best_t:
+        best_t, best_w, best_b = f1, x1, b1
+        for i in range(n + 1):
+            best[i] = cand[i]
+    f2, b2 = latest_at_omega(x2, rows, nv, st, limits, grid, lo, hi, work, cand)
+    if f2 > best_t:
+        best_t, best_w, best_b = f2, x2, b2
+        for i in range(n + 1):
+            best[i] = cand[i]
+    for _ in range(GOLDEN_ITERATIONS):
+        if f1 >= f2:
+            b, x2, f2 = x2, x1, f1
+            x1 = b - _INV_PHI * (b - a)
+            f1, b1 = latest_at_omega(x1, rows, nv, st, limits, grid, lo, hi, work, cand)
+            if f1 > best_t:
+                best_t, best_w, best_b = f1, x1, b1
+                for i in range(n + 1):
+                    best[i] = cand[i]
+        else:
+            a, x1, f1 = x1, x2, f2
+            x2 = a + _INV_PHI * (b - a)
+            f2, b2 = latest_at_omega(x2, rows, nv, st, limits, grid, lo, hi, work, cand)
+            if f2 > best_t:
+                best_t, best_w, best_b = f2, x2, b2
+                for i in range(n + 1):
+                    best[i] = cand[i]
+    return best_t, best_w, best_b
+
+
+@warmup("step time (Appendix B)")
+def _warmup() -> None:
+    s = np.arange(11) / 10.0
+    phi = 9.81 / 0.8 * s * s
+    switch_time(phi, s, 1.0)

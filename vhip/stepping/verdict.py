@@ -1,0 +1,228 @@
+r"""Exact one-step capturability verdicts, compiled and batched.
+
+Three cases (:mod:`vhip.stepping.model` has the model):
+
+* **Flat ground, no swing-time limit** (:math:`\Delta_h = 0`, :math:`T = 0`):
+  the union over the switch ratio of the CoP condition is "the DCM lies in
+  :math:`\operatorname{conv}(S \cup \{\mathbf{r}_f\})`" and :math:`h` does not
+  depend on it, so the verdict is the zero-step verdict
+  (:func:`vhip.problem.polytope.verdict`) with the :math:`\omega_i` bounds of
+  Eq. (43) taken on that hull with k = 1: exact and O(N).
+* **Height change** (:math:`\Delta_h \neq 0`, stairs): at a fixed switch
+  ratio :math:`\alpha` the problem is a zero-step problem (right-hand sides
+  :math:`(1 - \alpha)\mathbf{b}`, :math:`\bar{z}_\alpha = \bar{z}_s - \alpha
+  \Delta_h`), decided exactly; the verdict searches :math:`\alpha \in [0,
+  1]`: :data:`ALPHA_SCAN` samples, then a golden-section refinement of the
+  distance to feasibility :math:`\max(h(\varphi^{\max}), -h(\varphi^{\min}))`
+  around the best one (bracket 1 / (ALPHA_SCAN - 1) shrunk by
+  :math:`0.618^{60}`, i.e. :math:`\alpha` to about 1e-14).
+* **Minimum swing time** :math:`T > 0`: capturable iff the latest step time
+  over every plan is at least :math:`T`; :func:`vhip.stepping.timing.latest_step`
+  searches :math:`\omega_i` (the verdict at each :math:`\omega_i` is exact)
+  and maximises the step time over two bang-bang profile families (exact
+  roots; tolerance: :math:`\omega_i` to 1e-8 relative, step time to about 1e-9 s).
+
+Kernels return a :class:`vhip.problem.status.Code` value
+(``FEASIBLE_VERDICT`` when capturable) or :data:`SWING_TIME_TOO_LONG`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import jit, warmup
+from ..model.frame import omega_bounds
+from ..problem.boundedness import boundedness_residual_scaled, packed_grid
+from ..problem.polytope import extreme_points, fill_rows, linear_status
+from ..problem.status import Code
+from ..solvers.dedicated.kernel import check_rows, workspace
+from .core import alpha_rows, prepare_rows, state_of
+from .model import MAX_VERTICES, hull_rows
+from .timing import latest_step
+
+SWING_TIME_TOO_LONG = 40
+"""Kernel code: one-step plans exist, but every one steps before the minimum swing time."""
+
+FLAT_TOLERANCE = 1e-12
+r"""Height change :math:`|\Delta_h|` [m] under which the landing point counts as on the stance plane."""
+
+ALPHA_SCAN = 24
+"""Samples of the switch ratio of the height-change verdict before its refinement."""
+
+ALPHA_GOLDEN = 60
+"""Golden-section iterations of the height-change verdict."""
+
+_INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+@jit(inline="always")
+def hull_omega_range(verts, nv, st, pair, cap):
+    r"""Eq. (43) on :math:`\operatorname{conv}(S \cup \{\mathbf{r}_f\})` with k = 1: ``(omega_min, omega_max)``."""
+    A = np.empty((nv + 2, 2))
+    b = np.empty(nv + 2)
+    k = hull_rows(verts, nv, pair.landing[0], pair.landing[1], A, b)
+    return omega_bounds(A[:k], b[:k], 1.0, 0.0, st[0], st[1], st[2], st[3], 1.0, cap)
+
+
+@jit(inline="always")
+def _alpha_merit(rows, nv, st, alpha, limits, delta, lo, hi, phi_min, phi_max, ws):
+    """(code, distance to feasibility) of the zero-step problem at the switch ratio ``alpha``."""
+    _, _, zg, zdg = alpha_rows(rows, nv, st, alpha, limits, delta, lo, hi)
+    code = check_rows(delta, lo, hi, zg, zdg, ws)
+    if code == Code.FEASIBLE_VERDICT.value:
+        return code, 0.0
+    if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
+        return code, math.inf
+    extreme_points(lo, hi, phi_min, phi_max)
+    stiff = boundedness_residual_scaled(phi_max, delta, zg, zdg)
+    soft = boundedness_residual_scaled(phi_min, delta, zg, zdg)
+    return code, max(stiff, -soft)
+
+
+@jit
+def alpha_search(rows, nv, st, limits, grid):
+    """Height-change verdict: ``(code, alpha)``, the first feasible switch ratio found or the closest."""
+    n = grid.shape[1] - 1
+    delta = grid[1, :n]
+    lo = np.empty(n + 1)
+    hi = np.empty(n + 1)
+    phi_min = np.empty(n + 1)
+    phi_max = np.empty(n + 1)
+    ws, _ = workspace(n)
+    best_code = Code.FAILURE.value
+    best_merit = math.inf
+    best_k = -1
+    for k in range(ALPHA_SCAN):
+        alpha = k / (ALPHA_SCAN - 1)
+        code, merit = _alpha_merit(rows, nv, st, alpha, limits, delta, lo, hi, phi_min, phi_max, ws)
+        if code == Code.FEASIBLE_VERDICT.value:
+            return code, alpha
+        if merit < best_merit or best_k < 0:
+            best_code, best_merit, best_k = code, merit, k
+    if best_merit == math.inf:
+        return best_code, best_k / (ALPHA_SCAN - 1)
+    a = max(best_k - 1, 0) / (ALPHA_SCAN - 1)
+    b = min(best_k + 1, ALPHA_SCAN - 1) / (ALPHA_SCAN - 1)
+    x1 = b - _INV_PHI * (b - a)
+    x2 = a + _INV_PHI * (b - a)
+    c1, f1 = _alpha_merit(rows, nv, st, x1, limits, delta, lo, hi, phi_min, phi_max, ws)
+    if c1 == Code.FEASIBLE_VERDICT.value:
+        return c1, x1
+    c2, f2 = _alpha_merit(rows, nv, st, x2, limits, delta, lo, hi, phi_min, phi_max, ws)
+    if c2 == Code.FEASIBLE_VERDICT.value:
+        return c2, x2
+    for _ in range(ALPHA_GOLDEN):
+        if f1 <= f2:
+            b, x2, f2 = x2, x1, f1
+            x1 = b - _INV_PHI * (b - a)
+            c1, f1 = _alpha_merit(rows, nv, st, x1, limits, delta, lo, hi, phi_min, phi_max, ws)
+            if c1 == Code.FEASIBLE_VERDICT.value:
+                return c1, x1
+            best_code = c1
+        else:
+            a, x1, f1 = x1, x2, f2
+            x2 = a + _INV_PHI * (b - a)
+            c2, f2 = _alpha_merit(rows, nv, st, x2, limits, delta, lo, hi, phi_min, phi_max, ws)
+            if c2 == Code.FEASIBLE_VERDICT.value:
+                return c2, x2
+            best_code = c2
+    return best_code, 0.5 * (a + b)
+
+
+@jit
+def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, rows, best):
+    r"""Verdict of one state and one (stance, landing) pair (called from compiled code).
+
+    Args:
+        com, comd: CoM position [m] and velocity [m/s], world frame.
+        verts: Stance polygon's world-horizontal vertices (CCW), ``nv`` of them [m].
+        pair: One :data:`~vhip.stepping.model.PAIR_DTYPE` element.
+        limits: One :data:`~vhip.problem.capture_problem.LIMITS_DTYPE` element (a record).
+        grid: Packed grid (:func:`vhip.problem.boundedness.packed_grid`).
+        min_step_time: :math:`T \geq 0` [s].
+        rows: Scratch (:func:`vhip.stepping.core.scratch`).
+        best: Output (N + 1): the latest-step profile when ``min_step_time > 0``.
+
+    Returns:
+        ``(code, t_latest)``: ``Code.FEASIBLE_VERDICT`` when capturable, else
+        why not (:data:`SWING_TIME_TOO_LONG` included); ``t_latest`` [s] is
+        the latest step time when ``min_step_time > 0`` (else -1).
+    """
+    for i in range(3):
+        if not (math.isfinite(com[i]) and math.isfinite(comd[i])):
+            return Code.STATE_NOT_FINITE.value, -1.0
+    st = state_of(com, comd, pair)
+    if not st[4] > 0.0:
+        return Code.BELOW_SURFACE.value, -1.0
+    n = grid.shape[1] - 1
+    delta = grid[1, :n]
+    cap = math.sqrt(limits.lambda_max)
+    w_lo, w_hi = hull_omega_range(verts, nv, st, pair, cap)
+    prepare_rows(verts, nv, pair, rows)
+    if abs(st[6]) <= FLAT_TOLERANCE:
+        lo = np.empty(n + 1)
+        hi = np.empty(n + 1)
+        fill_rows(
+            delta, limits.lambda_min, limits.lambda_max, limits.gravity, limits.z_low, limits.z_high, w_lo,
+            w_hi, lo, hi,
+        )
+        ws, _ = workspace(n)
+        code = check_rows(delta, lo, hi, st[4] / limits.gravity, st[5] / limits.gravity, ws)
+    else:
+        code, _ = alpha_search(rows, nv, st, limits, grid)
+    if code != Code.FEASIBLE_VERDICT.value or not min_step_time > 0.0:
+        return code, -1.0
+    t_latest, _, _ = latest_step(
+        rows, nv, st, limits, grid, max(w_lo, math.sqrt(limits.lambda_min)), min(w_hi, cap), best
+    )
+    if t_latest >= min_step_time:
+        return Code.FEASIBLE_VERDICT.value, t_latest
+    return SWING_TIME_TOO_LONG, t_latest
+
+
+@jit
+def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, codes, latest):
+    """:func:`one_step_code` over states (M x 3) x pairs (K): ``codes`` and ``latest`` are M x K outputs."""
+    n = grid.shape[1] - 1
+    rows = np.zeros((4, MAX_VERTICES + 2))
+    best = np.empty(n + 1)
+    lim = limits[0]
+    for i in range(coms.shape[0]):
+        for k in range(pairs.shape[0]):
+            code, t = one_step_code(coms[i], comds[i], verts, nv, pairs[k], lim, grid, min_step_time, rows, best)
+            codes[i, k] = code
+            latest[i, k] = t
+
+
+@warmup("one-step verdicts")
+def _warmup() -> None:
+    from ..problem.capture_problem import ProblemLimits
+    from .model import PAIR_DTYPE
+
+    verts = np.array([[0.12, 0.06], [-0.12, 0.06], [-0.12, -0.06], [0.12, -0.06]])
+    pairs = np.zeros(2, PAIR_DTYPE)
+    pairs["landing"] = [(0.45, 0.0, 0.0), (0.3, 0.0, 0.15)]
+    pairs["stance_normal"] = (0.0, 0.0, 1.0)
+    pairs["height_change"] = [0.0, 0.15]
+    record = ProblemLimits(0.981, 19.62, 0.8).record
+    grid = packed_grid(10)
+    coms = np.array([[0.0, 0.0, 0.8]])
+    comds = np.array([[1.0, 0.0, 0.0]])
+    codes = np.empty((1, 2), np.int64)
+    latest = np.empty((1, 2))
+    for step in (0.0, 0.3):
+        batch_codes(coms, comds, verts, 4, pairs, record, grid, step, codes, latest)
+
+
+__all__ = [
+    "ALPHA_GOLDEN",
+    "ALPHA_SCAN",
+    "FLAT_TOLERANCE",
+    "SWING_TIME_TOO_LONG",
+    "alpha_search",
+    "batch_codes",
+    "hull_omega_range",
+    "one_step_code",
+]
