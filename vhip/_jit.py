@@ -46,6 +46,11 @@ KERNEL_MODULES = (
     "vhip.solvers.dedicated.kernel",
     "vhip.solvers.dedicated.cycle3d",
     "vhip.solvers.dedicated.batch",
+    "vhip.stepping.model",
+    "vhip.stepping.core",
+    "vhip.stepping.timing",
+    "vhip.stepping.verdict",
+    "vhip.stepping.plan_kernel",
 )
 
 #: Typical first compilation on a 2-core machine [s] (measured by ``vhip precompile``).

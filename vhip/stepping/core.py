@@ -62,7 +62,7 @@ def state_of(com, comd, pair):
     return com[0] - rf[0], com[1] - rf[1], comd[0], comd[1], zbar, zbar_d, pair.height_change
 
 
-@jit(inline="always")
+@jit
 def prepare_rows(verts, nv, pair, rows) -> None:
     """Stance rows relative to r_f into ``rows`` (``ROW_A0``, ``ROW_A1``, ``ROW_BS``)."""
     A = np.empty((nv, 2))
@@ -100,7 +100,7 @@ def beta_range(rows, nv, cx, cy, vx, vy, omega) -> tuple[float, float]:
     return lo, hi
 
 
-@jit(inline="always")
+@jit
 def alpha_rows(rows, nv, st, alpha, limits, delta, lo, hi) -> tuple[float, float, float, float]:
     r"""Rows of the zero-step problem at a fixed switch ratio :math:`\alpha` into ``lo``, ``hi``.
 

@@ -108,7 +108,7 @@ def stance_rows(verts, nv, ox, oy, A, b) -> None:
         b[i] = A[i, 0] * (verts[i, 0] - ox) + A[i, 1] * (verts[i, 1] - oy)
 
 
-@jit(inline="always")
+@jit
 def hull_rows(verts, nv, ox, oy, A, b) -> int:
     r"""Rows of :math:`\operatorname{conv}(S \cup \{\mathbf{r}_f\})`, relative to :math:`\mathbf{r}_f = (o_x, o_y)`.
 
@@ -188,7 +188,7 @@ def pair_record(stance: Contact, landing: Contact) -> NDArray[Any]:
     return record
 
 
-def _polygons_overlap(a: NDArray[np.float64], b: NDArray[np.float64], tolerance: float) -> bool:
+def polygons_overlap(a: NDArray[np.float64], b: NDArray[np.float64], tolerance: float) -> bool:
     """Whether two convex CCW polygons overlap by more than ``tolerance`` (separating axis test)."""
     for poly in (a, b):
         edges = np.roll(poly, -1, axis=0) - poly
@@ -213,7 +213,7 @@ def check_landing(stance: Contact, landing: Any, field: str = "target") -> Conta
         raise ProblemError(field, landing, "must be a vhip.Contact (a foothold)")
     if len(landing.vertices) > MAX_VERTICES:
         raise ProblemError(field, landing, f"at most {MAX_VERTICES} polygon vertices")
-    if _polygons_overlap(horizontal_vertices(stance), horizontal_vertices(landing), OVERLAP_TOLERANCE):
+    if polygons_overlap(horizontal_vertices(stance), horizontal_vertices(landing), OVERLAP_TOLERANCE):
         raise ProblemError(
             field,
             landing.position.tolist(),
@@ -250,5 +250,6 @@ __all__ = [
     "horizontal_vertices",
     "hull_rows",
     "pair_record",
+    "polygons_overlap",
     "stance_rows",
 ]

@@ -42,7 +42,7 @@ def segment_time(phi_lo: float, phi_hi: float, s_lo: float, s_hi: float, lam: fl
     return math.log((math.sqrt(phi_hi) + w * s_hi) / (math.sqrt(phi_lo) + w * s_lo)) / w
 
 
-@jit(inline="always")
+@jit
 def switch_time(phi, s, beta: float) -> tuple[float, float]:
     r"""Step time :math:`t_{sw}` [s] and switch parameter :math:`s_{sw}` of a profile (module docstring).
 
@@ -89,7 +89,7 @@ ROOT_TOLERANCE = 1e-13
 _INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
 
 
-@jit(inline="always")
+@jit
 def _split_profile(lo, hi, a, b, p, top, stiff, phi):
     """Profile with phi_{a+1} = p: rows a+1..b-1 at their lower bounds, row b free up to phi_{b+1} = top, rows
     above at their upper bounds; below, the stiffest (``stiff``) or the softest profile of the rows 0..a ending at p.
@@ -124,7 +124,7 @@ def _residual(phi, delta, zg, zdg, target):
     return boundedness_residual_scaled(phi, delta, zg, zdg) - target
 
 
-@jit(inline="always")
+@jit
 def _family_profile(lo, hi, a, b, x, rest, family, phi):
     """Profile whose increments are at bounds except rows a (= x) and b (= rest - x), a < b.
 
@@ -146,7 +146,7 @@ def _family_profile(lo, hi, a, b, x, rest, family, phi):
         phi[r + 1] = acc
 
 
-@jit(inline="always")
+@jit
 def _family_root(lo, hi, a, b, family, s, delta, zg, zdg, target, phi):
     """Profile of a family with h = ``target`` (exact root: h decreases along it); False if none."""
     n = lo.shape[0] - 1
@@ -329,6 +329,24 @@ def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
 
 
 @jit
+def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work):
+    """Latest step at a fixed omega_i and beta (profile in ``work[3]``), or -1 if h cannot reach its target."""
+    n = lo.shape[0] - 1
+    target = -dh * beta / g
+    if h_stiff > target + ROOT_TOLERANCE or h_soft < target - ROOT_TOLERANCE:
+        return -1.0
+    phi = work[2]
+    t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5])
+    root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
+    t_seg, _ = switch_time(phi, s, beta)
+    if t_seg > t:
+        t = t_seg
+        for i in range(n + 1):
+            work[3, i] = phi[i]
+    return t
+
+
+@jit
 def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
     r"""Latest step time [s] at a fixed :math:`\omega_i`, its :math:`\beta`, and the profile in ``best``.
 
@@ -360,43 +378,30 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
     h_soft = boundedness_residual_scaled(phi_min, delta, zg, zdg)
     h_stiff = boundedness_residual_scaled(phi_max, delta, zg, zdg)
 
-    def at(beta):
-        target = -dh * beta / g
-        if h_stiff > target + ROOT_TOLERANCE or h_soft < target - ROOT_TOLERANCE:
-            return -1.0
-        t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5])
-        root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
-        t_seg, _ = switch_time(phi, s, beta)
-        if t_seg > t:
-            t = t_seg
-            for i in range(n + 1):
-                work[3, i] = phi[i]
-        return t
-
     if dh >= 0.0 or b_hi - b_lo <= 0.0:
-        t = at(b_lo)
+        t = _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
         for i in range(n + 1):
             best[i] = work[3, i]
         return t, b_lo
     # step down: golden section over beta
     a, b = b_lo, b_hi
-    best_t, best_beta = at(b_lo), b_lo
+    best_t, best_beta = _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work), b_lo
     for i in range(n + 1):
         best[i] = work[3, i]
     x1 = b - _INV_PHI * (b - a)
     x2 = a + _INV_PHI * (b - a)
-    f1, f2 = at(x1), at(x2)
+    f1, f2 = _at_beta(x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work), _at_beta(x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
     for _ in range(BETA_ITERATIONS):
         if f1 >= f2:
             b, x2, f2 = x2, x1, f1
             x1 = b - _INV_PHI * (b - a)
-            f1 = at(x1)
+            f1 = _at_beta(x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
         else:
             a, x1, f1 = x1, x2, f2
             x2 = a + _INV_PHI * (b - a)
-            f2 = at(x2)
+            f2 = _at_beta(x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
     for beta in (x1, x2, b_hi):
-        t = at(beta)
+        t = _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
         if t > best_t:
             best_t, best_beta = t, beta
             for i in range(n + 1):

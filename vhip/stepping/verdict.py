@@ -57,7 +57,7 @@ ALPHA_GOLDEN = 60
 _INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
 
 
-@jit(inline="always")
+@jit
 def hull_omega_range(verts, nv, st, pair, cap):
     r"""Eq. (43) on :math:`\operatorname{conv}(S \cup \{\mathbf{r}_f\})` with k = 1: ``(omega_min, omega_max)``."""
     A = np.empty((nv + 2, 2))
@@ -66,7 +66,7 @@ def hull_omega_range(verts, nv, st, pair, cap):
     return omega_bounds(A[:k], b[:k], 1.0, 0.0, st[0], st[1], st[2], st[3], 1.0, cap)
 
 
-@jit(inline="always")
+@jit
 def _alpha_merit(rows, nv, st, alpha, limits, delta, lo, hi, phi_min, phi_max, ws):
     """(code, distance to feasibility) of the zero-step problem at the switch ratio ``alpha``."""
     _, _, zg, zdg = alpha_rows(rows, nv, st, alpha, limits, delta, lo, hi)
@@ -206,6 +206,8 @@ def _warmup() -> None:
     pairs["landing"] = [(0.45, 0.0, 0.0), (0.3, 0.0, 0.15)]
     pairs["stance_normal"] = (0.0, 0.0, 1.0)
     pairs["height_change"] = [0.0, 0.15]
+    pairs.setflags(write=False)  # as landing_pairs keeps them
+    verts.setflags(write=False)
     record = ProblemLimits(0.981, 19.62, 0.8).record
     grid = packed_grid(10)
     coms = np.array([[0.0, 0.0, 0.8]])

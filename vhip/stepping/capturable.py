@@ -1,0 +1,189 @@
+r"""Public one-step verdicts: :func:`one_step_capturable` and its batched form.
+
+The maths is in :mod:`vhip.stepping.verdict`: exact and O(N) on flat ground
+without a swing-time limit; exact at each switch ratio with a 1-D search
+for a height change; exact at each :math:`\omega_i` with a 1-D search and
+a bang-bang profile family for a minimum swing time (tolerances there).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _validation as check
+from .._jit import ensure_compiled
+from ..control.stabilizer import check_rest_height
+from ..exceptions import ProblemError, StateError
+from ..model.constants import DEFAULT_GRAVITY
+from ..model.contact import Contact
+from ..problem.capture_problem import ProblemLimits
+from ..problem.status import Code
+from .model import PAIR_DTYPE, check_landing, check_stance, horizontal_vertices, pair_record
+from .verdict import batch_codes
+
+
+class StepSetup(NamedTuple):
+    """Validated data shared by the verdicts, the planner and the controller."""
+
+    limits: ProblemLimits
+    min_step_time: float
+
+
+def setup(
+    target_height: Any,
+    lambda_min: Any,
+    lambda_max: Any,
+    min_step_time: Any,
+    nb_steps: Any,
+    gravity: Any,
+) -> StepSetup:
+    """Validate the parameters of a one-step problem.
+
+    Raises:
+        ProblemError: A bad bound, height, grid size or gravity (see
+            :class:`vhip.ProblemLimits`), a rest stiffness g / z_f outside the
+            bounds, or a negative or non-finite ``min_step_time``.
+    """
+    limits = ProblemLimits(lambda_min, lambda_max, target_height, nb_steps, gravity)
+    check_rest_height(limits)
+    step = check.nonnegative("min_step_time", min_step_time, unit="s")
+    return StepSetup(limits, step)
+
+
+def landing_pairs(stance: Contact, targets: Sequence[Any], field: str = "targets") -> NDArray[Any]:
+    """The :data:`~vhip.stepping.model.PAIR_DTYPE` records of landing contacts (validated, read-only)."""
+    if isinstance(targets, Contact):
+        targets = [targets]
+    if isinstance(targets, (str, bytes)) or not hasattr(targets, "__len__"):
+        raise ProblemError(field, targets, "must be a list of vhip.Contact footholds")
+    if len(targets) == 0:
+        raise ProblemError(field, [], "needs at least one candidate foothold")
+    pairs = np.zeros(len(targets), PAIR_DTYPE)
+    for k, target in enumerate(targets):
+        check_landing(stance, target, field if len(targets) == 1 else f"{field}[{k}]")
+        pairs[k] = pair_record(stance, target)[0]
+    pairs.setflags(write=False)
+    return pairs
+
+
+def one_step_capturable(
+    stance: Contact,
+    target: Contact,
+    com: ArrayLike,
+    comd: ArrayLike,
+    *,
+    target_height: float,
+    lambda_min: float,
+    lambda_max: float,
+    min_step_time: float = 0.0,
+    nb_steps: int = 10,
+    gravity: float = DEFAULT_GRAVITY,
+) -> bool:
+    r"""Whether one step from ``stance`` to ``target`` can bring the CoM to rest above ``target``.
+
+    The T-RO 2019 one-step model (:mod:`vhip.stepping.model`): constant CoP on
+    the stance foot until the switch, then the CoP at ``target.position``
+    and rest at ``target_height`` above it, with a stiffness in
+    ``[lambda_min, lambda_max]`` piecewise constant on the grid of N steps.
+
+    Args:
+        stance: Stance contact.
+        target: Landing contact (must not overlap the stance foot).
+        com, comd: CoM position [m] and velocity [m/s], world frame.
+        target_height: :math:`z_f` above the landing point [m] (or a range).
+        lambda_min, lambda_max: Stiffness bounds [s^-2].
+        min_step_time: Earliest landing time :math:`T \geq 0` [s].
+        nb_steps: Grid size N.
+        gravity: :math:`g` [m s^-2].
+
+    Returns:
+        True when capturable. Exact on flat ground without swing-time limit;
+        otherwise exact up to the tolerances of :mod:`vhip.stepping.verdict`.
+
+    Raises:
+        ProblemError: Bad parameters, a target that is not a Contact or that
+            overlaps the stance foot (naming the field).
+        StateError: A CoM state that is not two finite 3-vectors.
+    """
+    codes, _ = one_step_codes(
+        stance,
+        [target],
+        com,
+        comd,
+        target_height=target_height,
+        lambda_min=lambda_min,
+        lambda_max=lambda_max,
+        min_step_time=min_step_time,
+        nb_steps=nb_steps,
+        gravity=gravity,
+        field="target",
+    )
+    return bool(codes.reshape(-1)[0] == Code.FEASIBLE_VERDICT)
+
+
+def one_step_codes(
+    stance: Contact,
+    targets: Sequence[Contact],
+    com: ArrayLike,
+    comd: ArrayLike,
+    *,
+    target_height: float,
+    lambda_min: float,
+    lambda_max: float,
+    min_step_time: float = 0.0,
+    nb_steps: int = 10,
+    gravity: float = DEFAULT_GRAVITY,
+    field: str = "targets",
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Batched verdicts over states (M x 3, or one 3-vector) and footholds (K).
+
+    Returns:
+        ``(codes, latest)``, M x K: ``Code.FEASIBLE_VERDICT`` (-1) when
+        capturable, else why not (:data:`vhip.stepping.verdict.SWING_TIME_TOO_LONG`
+        included); ``latest`` is the latest step time [s] when
+        ``min_step_time > 0`` (else -1).
+
+    Raises:
+        ProblemError: As :func:`one_step_capturable`.
+        StateError: States of the wrong shape.
+    """
+    check_stance(stance)
+    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
+    pairs = landing_pairs(stance, targets, field)
+    coms = _states("com", com)
+    comds = _states("comd", comd)
+    if coms.shape != comds.shape:
+        raise StateError("comd", comds.shape, f"must have the shape of com {coms.shape}")
+    return codes_for(stance, pairs, coms, comds, data)
+
+
+def codes_for(
+    stance: Contact, pairs: NDArray[Any], coms: NDArray[np.float64], comds: NDArray[np.float64], data: StepSetup
+) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """:func:`one_step_codes` on validated data (the compiled batch)."""
+    ensure_compiled()
+    verts = horizontal_vertices(stance)
+    codes = np.empty((len(coms), len(pairs)), np.int64)
+    latest = np.empty((len(coms), len(pairs)))
+    batch_codes(
+        coms, comds, verts, len(verts), pairs, data.limits.record, data.limits.grid, data.min_step_time, codes, latest
+    )
+    return codes, latest
+
+
+def _states(field: str, value: Any) -> NDArray[np.float64]:
+    if isinstance(value, (str, bytes)):
+        raise StateError(field, value, "must be a 3-vector or an M x 3 array of states, not a string")
+    arr = check.array(field, value, (None,) * np.ndim(value), error=StateError)
+    if arr.ndim == 1:
+        arr = check.vector3(field, arr)[None, :]
+    if arr.ndim != 2 or arr.shape[1] != 3:
+        raise StateError(field, arr.shape, "must be a 3-vector or an M x 3 array of states")
+    return np.ascontiguousarray(arr)
+
+
+__all__ = ["StepSetup", "codes_for", "landing_pairs", "one_step_capturable", "one_step_codes", "setup"]

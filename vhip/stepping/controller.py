@@ -1,0 +1,285 @@
+r"""Balance in place while possible, otherwise take a step: :class:`StepStabilizer`.
+
+Each control cycle (period ``dt``):
+
+1. **Balance** phase: the existing :class:`vhip.control.Stabilizer3D` on the
+   current stance contact. When its capture problem has no solution, a step
+   is planned (:func:`vhip.stepping.plan.plan_step` over the candidate
+   footholds, minimum swing time ``min_step_time``); the chosen foothold is
+   committed and the **swing** phase starts (lift-off now).
+2. **Swing** phase: the one-step plan to the committed foothold is
+   recomputed every cycle from the measured state, with the swing time left
+   (``min_step_time`` minus the time since lift-off) as its minimum step
+   time; its takeoff CoP (on the stance foot) and stiffness are applied.
+   Should the committed foothold stop working, every candidate is tried
+   again (the swing foot is redirected).
+3. **Touchdown** when the planned step time is below half a cycle: the
+   landing contact becomes the stance (the controls of that cycle, from
+   the stabilizer of the new contact, name it), and the balance phase
+   starts again. It then stops on the new contact, or steps again.
+
+With ``sequence=True`` the candidates are a contact sequence to walk: the
+controller steps to each in turn (no balancing in place before the last),
+then stops on the last one.
+
+Every returned control keeps the CoP on the contact it names (within
+:data:`COP_TOLERANCE`, projected inside otherwise) and the stiffness in
+``[lambda_min, lambda_max]``.
+
+The controller has state (phase, stance, swing time): one per robot, not
+thread-safe; :meth:`StepStabilizer.reset` returns it to the initial stance.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .. import _validation as check
+from ..control.base import Controller, ControllerLimits
+from ..control.controls import Controls
+from ..control.stabilizer import DEFAULT_REST_TOLERANCE
+from ..control.stabilizer3d import Stabilizer3D
+from ..exceptions import NoSolutionFound, ProblemError
+from ..model.constants import DEFAULT_GRAVITY
+from ..model.contact import Contact
+from .capturable import landing_pairs, setup
+from .model import OVERLAP_TOLERANCE, polygons_overlap, check_stance, horizontal_vertices
+from .plan import CRITERIA, StepPlan, candidate_contacts, plan_pairs
+
+COP_TOLERANCE = 1e-9
+"""Largest distance [m] a planned takeoff CoP may lie outside the stance polygon before it is projected in."""
+
+
+class NoStepFound(NoSolutionFound):
+    """No capture in place and no step either.
+
+    Attributes:
+        plan: The :class:`vhip.stepping.plan.StepPlan` that was not found (its status says why).
+    """
+
+    def __init__(self, in_place: NoSolutionFound | None, plan: StepPlan) -> None:
+        self.problem = in_place.problem if in_place is not None else None
+        self.solution = in_place.solution if in_place is not None else None
+        self.diagnosis = in_place.diagnosis if in_place is not None else None
+        self.plan = plan
+        where = "no capture in place and " if in_place is not None else ""
+        Exception.__init__(self, f"{where}no step ({plan.status.value}): {plan.message}")
+
+
+class StepStabilizer(Controller):
+    r"""Stabilizer that steps when balance in place is impossible (module docstring).
+
+    Args:
+        contact: Initial stance contact.
+        candidates: Footholds the robot may step to (Contacts, or a
+            :class:`vhip.stepping.maps.FootholdGrid`); with ``sequence=True``
+            the contacts to walk, in order.
+        target_height: Rest height :math:`z_f` above the contact point [m].
+        lambda_min, lambda_max: Stiffness bounds [s^-2].
+        min_step_time: Shortest swing :math:`T \geq 0` [s] from lift-off to touchdown.
+        dt: Control period [s] (the controller counts its calls to time the swing).
+        nb_steps: Grid size N.
+        gravity: :math:`g` [m s^-2].
+        criterion: Foothold criterion of :func:`vhip.stepping.plan.plan_step`.
+        sequence: Walk ``candidates`` in order instead of choosing among them.
+        cop_gain: CoP gain of the in-place stabilizers (see :class:`vhip.control.Stabilizer3D`).
+        rest_tolerance: Rest tolerance of the in-place stabilizers [m] and [m/s].
+        mass: Mass [kg] for contact forces.
+
+    Raises:
+        ProblemError: A bad parameter (naming it): candidates that are not
+            Contacts or an empty list, a negative ``min_step_time``...
+    """
+
+    def __init__(
+        self,
+        contact: Contact,
+        candidates: Sequence[Contact] | Any,
+        target_height: float,
+        lambda_min: float,
+        lambda_max: float,
+        *,
+        min_step_time: float = 0.0,
+        dt: float = 0.03,
+        nb_steps: int = 10,
+        gravity: float = DEFAULT_GRAVITY,
+        criterion: str = "cost",
+        sequence: bool = False,
+        cop_gain: float | str = "adaptive",
+        rest_tolerance: float = DEFAULT_REST_TOLERANCE,
+        mass: float | None = None,
+    ) -> None:
+        self.initial_contact = check_stance(contact, "contact")
+        self._data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
+        self.dt = check.positive("dt", dt, unit="s")
+        self.criterion = check.choice("criterion", criterion, CRITERIA)
+        self.sequence = check.boolean("sequence", sequence)
+        self.candidates = tuple(candidate_contacts(candidates))
+        if not self.candidates:
+            raise ProblemError("candidates", [], "needs at least one candidate foothold")
+        for k, cand in enumerate(self.candidates):
+            if not isinstance(cand, Contact):
+                raise ProblemError(f"candidates[{k}]", cand, "must be a vhip.Contact (a foothold)")
+        if self.sequence:
+            previous = contact
+            for k, cand in enumerate(self.candidates):
+                landing_pairs(previous, [cand], f"candidates[{k}]")
+                previous = cand
+        self._stabilizer_args = dict(
+            target_height=target_height,
+            lambda_min=lambda_min,
+            lambda_max=lambda_max,
+            nb_steps=nb_steps,
+            gravity=gravity,
+            cop_gain=cop_gain,
+            rest_tolerance=rest_tolerance,
+            mass=mass,
+        )
+        self._stabilizers: dict[int, Stabilizer3D] = {}
+        first = self._stabilizer(contact)
+        self.contact = contact
+        self.gravity = first.gravity
+        self.limits = ControllerLimits(
+            lambda_min=first.lambda_min,
+            lambda_max=first.lambda_max,
+            target_height_range=first.target_height_range,
+            mass=first.mass,
+        )
+        self.reset()
+
+    # State ----------------------------------------------------------------------------------------
+
+    def reset(self) -> None:
+        """Back to the initial stance, balance phase, no step taken."""
+        self.stance = self.initial_contact
+        self.target: Contact | None = None
+        self.swing_time = 0.0
+        self.steps = 0
+        self.last_plan: StepPlan | None = None
+        self._next = 0  # index of the next contact of a sequence
+        self._landed = False
+
+    @property
+    def min_step_time(self) -> float:
+        """Shortest swing [s]."""
+        return self._data.min_step_time
+
+    @property
+    def swinging(self) -> bool:
+        """Whether a step is under way (a foothold is committed)."""
+        return self.target is not None
+
+    def _stabilizer(self, contact: Contact) -> Stabilizer3D:
+        key = id(contact)
+        stab = self._stabilizers.get(key)
+        if stab is None:
+            stab = Stabilizer3D(contact, **self._stabilizer_args)
+            self._stabilizers[key] = stab
+        return stab
+
+    def _footholds(self) -> list[Contact]:
+        """Candidates for a step from the current stance (a sequence: its next contact)."""
+        if self.sequence:
+            return list(self.candidates[self._next : self._next + 1])
+        stance_poly = horizontal_vertices(self.stance)
+        return [
+            c
+            for c in self.candidates
+            if c is not self.stance
+            and not polygons_overlap(stance_poly, horizontal_vertices(c), OVERLAP_TOLERANCE)
+        ]
+
+    # The control cycle ----------------------------------------------------------------------------
+
+    def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
+        """Controls for the measured CoM position [m] and velocity [m/s] (world frame).
+
+        Raises:
+            StateError: A state that is not two finite 3-vectors, or a CoM below the surface.
+            NoStepFound: Neither balance in place nor a step can bring the CoM to rest.
+        """
+        c = check.vector3("com", com)
+        v = check.vector3("comd", comd)
+        if self.target is None:
+            walking = self.sequence and self._next < len(self.candidates)
+            in_place = None
+            if not walking:
+                try:
+                    return self._stabilizer(self.stance).compute(c, v)
+                except NoSolutionFound as exc:
+                    in_place = exc
+            footholds = self._footholds()
+            if not footholds:
+                if in_place is not None:
+                    raise in_place
+            plan = self._plan(footholds, c, v, self.min_step_time)
+            if not plan.found:
+                raise NoStepFound(in_place, plan)
+            self.target = plan.contact
+            self.swing_time = 0.0
+            return self._swing(c, v, plan)
+        remaining = max(self.min_step_time - self.swing_time, 0.0)
+        plan = self._plan([self.target], c, v, remaining)
+        if not plan.found and not self.sequence:
+            plan = self._plan(self._footholds(), c, v, remaining)
+        if not plan.found:
+            raise NoStepFound(None, plan)
+        self.target = plan.contact
+        return self._swing(c, v, plan)
+
+    def _plan(self, footholds: list[Contact], com: Any, comd: Any, min_step_time: float) -> StepPlan:
+        data = self._data._replace(min_step_time=min_step_time)
+        pairs = landing_pairs(self.stance, footholds, "candidates")
+        plan = plan_pairs(self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True)
+        self.last_plan = plan
+        return plan
+
+    def _swing(self, com: Any, comd: Any, plan: StepPlan) -> Controls:
+        """Follow a found plan this cycle, or touch down when the step is due within half a cycle."""
+        if plan.step_time <= 0.5 * self.dt and not self._landed:
+            landing = plan.contact
+            assert landing is not None
+            self.stance = landing
+            self.target = None
+            self.swing_time = 0.0
+            self.steps += 1
+            if self.sequence:
+                self._next += 1
+            self._landed = True  # at most one touchdown per cycle
+            try:
+                return self.compute(com, comd)
+            finally:
+                self._landed = False
+        self.swing_time += self.dt
+        assert plan.cop_takeoff is not None and plan.lambda_i is not None and plan.omega_i is not None
+        cop = plan.cop_takeoff
+        if self.stance.margin(cop) < -COP_TOLERANCE:
+            cop = self.stance.project_inside(cop)
+        lam = min(max(plan.lambda_i, self.lambda_min), self.lambda_max)
+        solution = plan.solution
+        return Controls(
+            cop=cop,
+            lambda_i=lam,
+            omega_i=plan.omega_i,
+            com=com,
+            contact=self.stance,
+            gravity=self.gravity,
+            mass=self.mass,
+            cop_gain=1.0,
+            problem=solution.problem if solution is not None else None,
+            solution=solution,
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"StepStabilizer(stance={self.stance.position.tolist()}, candidates={len(self.candidates)}, "
+            f"min_step_time={self.min_step_time!r}, sequence={self.sequence})"
+        )
+
+
+__all__ = ["COP_TOLERANCE", "NoStepFound", "StepStabilizer"]

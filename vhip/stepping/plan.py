@@ -1,0 +1,400 @@
+r"""One-step plans: :func:`plan_step` chooses a foothold and plans the step (:class:`StepPlan`).
+
+For each candidate foothold the compiled planner
+(:func:`vhip.stepping.plan_kernel.plan_pair`) finds the cost-optimal
+stiffness profile (cost (32)) of the one-step problem, the step time (the
+earliest of the profile's feasible range not before the minimum swing time),
+and the takeoff CoP. The foothold is then chosen by ``criterion``:
+
+* ``"cost"`` (default): the smallest cost (32), i.e. the smoothest
+  stiffness profile, as Problem 2 does in place; ties go to the nearer foothold;
+* ``"latest"``: the largest latest step time (the most time to swing the leg);
+* ``"nearest"``: the shortest step (horizontal distance from the stance point).
+
+A swing-time limit that binds (the cost-optimal profile would step too
+early) is met exactly by another profile when one exists (status
+``feasible``: its cost is an upper bound of the optimum); otherwise the plan
+says so (``swing_time_too_long``). No exception is raised when no foothold
+works: the plan has ``found=False`` and a status saying why.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _validation as check
+from .._jit import ensure_compiled
+from ..exceptions import PlanError, ProblemError, StateError
+from ..model.constants import DEFAULT_GRAVITY
+from ..model.contact import Contact
+from ..model.pendulum import integrate
+from ..problem.solution import CaptureSolution
+from ..problem.status import STATUS_OF_CODE, Code, SolutionStatus
+from ..solvers.dedicated.kernel import MAX_ITERATIONS
+from .capturable import StepSetup, landing_pairs, setup
+from .model import check_stance, horizontal_vertices
+from .plan_kernel import StepKernelResult, plan_pair
+from .verdict import SWING_TIME_TOO_LONG
+
+CRITERIA = ("cost", "latest", "nearest")
+"""Foothold criteria of :func:`plan_step`."""
+
+
+class StepStatus(str, enum.Enum):
+    """Outcome of :func:`plan_step`."""
+
+    OPTIMAL = "optimal"
+    """Found: the cost-optimal one-step plan of the chosen foothold."""
+    FEASIBLE = "feasible"
+    """Found: a plan meeting a binding swing-time limit (its cost is an upper bound of the optimum)."""
+    TOO_FAST = "too_fast"
+    """No foothold: the state cannot be brought to rest on any candidate, even stepping at once."""
+    SWING_TIME_TOO_LONG = "swing_time_too_long"
+    """No foothold: plans exist, but every one lands before the minimum swing time."""
+    BELOW_SURFACE = "below_surface"
+    """No plan: the CoM is not above the stance surface."""
+
+    @property
+    def found(self) -> bool:
+        """Whether the status comes with a plan."""
+        return self in (StepStatus.OPTIMAL, StepStatus.FEASIBLE)
+
+
+@dataclass(frozen=True)
+class StepPlan:
+    """A one-step plan (or why there is none).
+
+    Attributes:
+        found: Whether a foothold and a plan were found.
+        status: A :class:`StepStatus`.
+        message: One line saying why (with numbers when not found).
+        contact: The chosen landing contact (None when not found).
+        index: Its index among the candidates (None when not found).
+        step_time: Planned step (touchdown) time [s] from now; 0 means now.
+        step_time_range: ``(earliest, latest)`` step times [s] of the plan's
+            stiffness profile (equal when the switch ratio is fixed: height
+            change or binding limit); when not found, ``latest`` is the latest
+            step time over every plan of the best foothold (-1 if none).
+        cop_takeoff: CoP on the stance foot until the switch [m], world frame.
+        cop_landing: CoP after the switch: the landing contact point [m].
+        omega_i: Initial damping [s^-1].
+        lambda_i: Stiffness to apply now [s^-2].
+        alpha: Switch ratio :math:`\\alpha = \\beta / \\omega_i` (1: step now).
+        solution: The capture solution of the profile (Appendix B in time:
+            ``solution.switch_times``, ``lambda_from_t``...), a zero-step
+            problem at the plan's switch ratio.
+        cost: Cost (32) of the profile [s^-4].
+        solve_time: Wall time of the whole plan, all candidates [s].
+        criterion: How the foothold was chosen.
+        statuses: Per candidate, the status of its own plan.
+        stance: The stance contact.
+    """
+
+    found: bool
+    status: StepStatus
+    message: str
+    contact: Contact | None
+    index: int | None
+    step_time: float
+    step_time_range: tuple[float, float]
+    cop_takeoff: NDArray[np.float64] | None
+    cop_landing: NDArray[np.float64] | None
+    omega_i: float | None
+    lambda_i: float | None
+    alpha: float | None
+    solution: CaptureSolution | None
+    cost: float | None
+    solve_time: float
+    criterion: str
+    statuses: tuple[str, ...] = field(default=())
+    stance: Contact | None = None
+
+    def trajectory(self, com: ArrayLike, comd: ArrayLike, times: ArrayLike) -> dict[str, NDArray[np.float64]]:
+        """Planned CoM, CoP and stiffness over ``times`` [s] (exact pendulum integration, Appendix B).
+
+        The CoP is :attr:`cop_takeoff` before :attr:`step_time` and
+        :attr:`cop_landing` after; the stiffness is the profile's, switching
+        at ``solution.switch_times``.
+
+        Returns:
+            ``{"t", "com", "comd", "cop", "lambda", "support"}`` (``support`` is
+            0 before the switch, 1 after).
+
+        Raises:
+            PlanError: No plan, or a bad time grid.
+        """
+        if not self.found or self.solution is None:
+            raise PlanError(f"no step plan to follow (status {self.status.value})")
+        try:
+            t = check.real_array("times", times).reshape(-1)
+        except ProblemError as exc:
+            raise PlanError(str(exc)) from None
+        if t.size == 0 or not np.all(np.isfinite(t)) or np.any(t < 0.0) or np.any(np.diff(t) < 0.0):
+            raise PlanError("times: need finite, non-negative, non-decreasing times [s]")
+        c = check.vector3("com", com)
+        v = check.vector3("comd", comd)
+        assert self.cop_takeoff is not None and self.cop_landing is not None
+        switches = self.solution.switch_times
+        lambdas = self.solution.lambdas
+        assert lambdas is not None
+        n = len(lambdas)
+        marks = np.union1d(np.union1d(t, switches[switches <= t[-1]]), [min(self.step_time, t[-1])])
+        out_c = np.empty((len(t), 3))
+        out_v = np.empty((len(t), 3))
+        gravity = self.solution.problem.gravity
+        k_out = 0
+        now = 0.0
+        for mark in marks:
+            while now < mark:
+                k = int(np.clip(np.searchsorted(switches, now, side="right") - 1, 0, n - 1))
+                nxt = min(mark, switches[k + 1] if k + 1 < n else math.inf)
+                if now < self.step_time < nxt:
+                    nxt = self.step_time
+                cop = self.cop_takeoff if now < self.step_time else self.cop_landing
+                c, v = integrate(c, v, cop, float(lambdas[n - 1 - k]), nxt - now, gravity)
+                now = nxt
+            while k_out < len(t) and t[k_out] <= mark:
+                out_c[k_out], out_v[k_out] = c, v
+                k_out += 1
+        support = (t >= self.step_time).astype(float)
+        cop = np.where(support[:, None] > 0.0, self.cop_landing, self.cop_takeoff)
+        return {
+            "t": t,
+            "com": out_c,
+            "comd": out_v,
+            "cop": cop,
+            "lambda": self.solution.lambda_from_t(t),
+            "support": support,
+        }
+
+
+def candidate_contacts(candidates: Any) -> list[Contact]:
+    """The candidate footholds as a list: a sequence of Contacts or a :class:`vhip.stepping.maps.FootholdGrid`."""
+    contacts = getattr(candidates, "contacts", None)
+    if callable(contacts):
+        return list(contacts())
+    if isinstance(candidates, Contact):
+        return [candidates]
+    if isinstance(candidates, (str, bytes)) or not isinstance(candidates, Sequence | np.ndarray):
+        raise ProblemError("candidates", candidates, "must be a list of vhip.Contact footholds or a FootholdGrid")
+    return list(candidates)
+
+
+def plan_step(
+    stance: Contact,
+    candidates: Sequence[Contact] | Any,
+    com: ArrayLike,
+    comd: ArrayLike,
+    *,
+    target_height: float,
+    lambda_min: float,
+    lambda_max: float,
+    min_step_time: float = 0.0,
+    nb_steps: int = 10,
+    gravity: float = DEFAULT_GRAVITY,
+    criterion: str = "cost",
+    max_iterations: int = MAX_ITERATIONS,
+) -> StepPlan:
+    """Choose a foothold among ``candidates`` and plan one step to it (module docstring).
+
+    Args:
+        stance: Stance contact.
+        candidates: Landing contacts (a list, or a :class:`vhip.stepping.maps.FootholdGrid`).
+        com, comd: CoM position [m] and velocity [m/s], world frame.
+        target_height: Rest height :math:`z_f` above the landing point [m].
+        lambda_min, lambda_max: Stiffness bounds [s^-2].
+        min_step_time: Earliest touchdown :math:`T \\geq 0` [s] from now.
+        nb_steps: Grid size N.
+        gravity: :math:`g` [m s^-2].
+        criterion: ``"cost"``, ``"latest"`` or ``"nearest"`` (module docstring).
+        max_iterations: Newton iteration cap of each solve.
+
+    Returns:
+        A :class:`StepPlan`; ``found=False`` with a status when no foothold works.
+
+    Raises:
+        ProblemError: Candidates that are not Contacts, an empty list, a
+            candidate overlapping the stance foot, a negative or non-finite
+            ``min_step_time``, or any bad parameter (naming the field).
+        StateError: A CoM state that is not two finite 3-vectors.
+    """
+    check_stance(stance)
+    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
+    criterion = check.choice("criterion", criterion, CRITERIA)
+    iters = check.integer("max_iterations", max_iterations, low=1, high=100_000)
+    contacts = candidate_contacts(candidates)
+    pairs = landing_pairs(stance, contacts, "candidates")
+    c = check.vector3("com", com)
+    v = check.vector3("comd", comd)
+    return plan_pairs(stance, contacts, pairs, c, v, data, criterion, iters)
+
+
+def plan_pairs(
+    stance: Contact,
+    contacts: Sequence[Contact],
+    pairs: NDArray[Any],
+    com: NDArray[np.float64],
+    comd: NDArray[np.float64],
+    data: StepSetup,
+    criterion: str = "cost",
+    max_iterations: int = MAX_ITERATIONS,
+    latest_when_binding: bool = False,
+) -> StepPlan:
+    """:func:`plan_step` on validated data (the controller's entry point).
+
+    ``latest_when_binding``: with a binding swing-time limit, follow the latest-step profile (most margin).
+    """
+    ensure_compiled()
+    start = time.perf_counter()
+    verts = horizontal_vertices(stance)
+    limits = data.limits
+    n = limits.nb_steps
+    best: tuple[float, int, StepKernelResult, NDArray[np.float64]] | None = None
+    statuses: list[str] = []
+    best_latest = -1.0
+    seen_swing = False
+    for k in range(len(pairs)):
+        out = np.empty(2 * n + 1)
+        res = StepKernelResult._make(
+            plan_pair(com, comd, verts, len(verts), pairs[k : k + 1], limits.record, limits.grid,
+                      data.min_step_time, max_iterations, latest_when_binding, out)
+        )
+        if res.code == Code.BELOW_SURFACE:
+            elapsed = time.perf_counter() - start
+            return _not_found(stance, StepStatus.BELOW_SURFACE, "CoM is not above the stance surface", elapsed,
+                              criterion, ("below_surface",) * len(pairs), -1.0)
+        if res.code == Code.STATE_NOT_FINITE:
+            raise StateError("com", com.tolist(), "must be finite")
+        if res.code in (Code.OPTIMAL, Code.FEASIBLE):
+            statuses.append(StepStatus.OPTIMAL.value if res.code == Code.OPTIMAL else StepStatus.FEASIBLE.value)
+            key = _score(criterion, res, stance, contacts[k])
+            if best is None or key < best[0]:
+                best = (key, k, res, out)
+        elif res.code == SWING_TIME_TOO_LONG:
+            statuses.append(StepStatus.SWING_TIME_TOO_LONG.value)
+            seen_swing = True
+            best_latest = max(best_latest, res.latest)
+        else:
+            statuses.append(STATUS_OF_CODE[res.code][0].value if res.code in STATUS_OF_CODE else "failure")
+    elapsed = time.perf_counter() - start
+    if best is None:
+        if seen_swing:
+            status = StepStatus.SWING_TIME_TOO_LONG
+            message = (
+                f"every one-step plan lands before the minimum swing time {data.min_step_time:.3g} s "
+                f"(latest possible touchdown {best_latest:.3g} s): allow a quicker step or a nearer foothold"
+            )
+        else:
+            status = StepStatus.TOO_FAST
+            message = (
+                f"no candidate foothold ({len(pairs)} tried) can bring this state to rest in one step, "
+                "even stepping at once: a farther foothold or a second step is needed"
+            )
+        return _not_found(stance, status, message, elapsed, criterion, tuple(statuses), best_latest)
+    _, k, res, out = best
+    return _found(stance, contacts[k], k, res, out, data, elapsed, criterion, tuple(statuses))
+
+
+def _score(criterion: str, res: StepKernelResult, stance: Contact, contact: Contact) -> tuple[float, float]:
+    distance = float(np.linalg.norm(contact.position[:2] - stance.position[:2]))
+    if criterion == "latest":
+        return (-res.latest, distance)
+    if criterion == "nearest":
+        return (distance, res.cost)
+    return (res.cost, distance)
+
+
+def _found(
+    stance: Contact,
+    contact: Contact,
+    index: int,
+    res: StepKernelResult,
+    out: NDArray[np.float64],
+    data: StepSetup,
+    elapsed: float,
+    criterion: str,
+    statuses: tuple[str, ...],
+) -> StepPlan:
+    n = data.limits.nb_steps
+    problem = data.limits.problem(res.zbar, res.zbar_deriv, res.omega_min, res.omega_max)
+    status = SolutionStatus.OPTIMAL if res.code == Code.OPTIMAL else SolutionStatus.FEASIBLE
+    solution = CaptureSolution(
+        problem,
+        status,
+        "one-step plan",
+        "stepping",
+        phi=out[: n + 1].copy(),
+        solve_time=elapsed,
+        iterations=res.iterations,
+        lambdas=out[n + 1 :].copy(),
+        cost=res.cost,
+        omega_i=res.omega_i,
+        lambda_i=res.lambda_i,
+    )
+    takeoff = np.array((res.cop_x, res.cop_y, res.cop_z))
+    landing = contact.position.copy()
+    takeoff.setflags(write=False)
+    landing.setflags(write=False)
+    step_status = StepStatus.OPTIMAL if res.code == Code.OPTIMAL else StepStatus.FEASIBLE
+    return StepPlan(
+        found=True,
+        status=step_status,
+        message=f"step to candidate {index} at t = {res.step_time:.3f} s",
+        contact=contact,
+        index=index,
+        step_time=res.step_time,
+        step_time_range=(res.earliest, res.latest),
+        cop_takeoff=takeoff,
+        cop_landing=landing,
+        omega_i=res.omega_i,
+        lambda_i=res.lambda_i,
+        alpha=res.alpha,
+        solution=solution,
+        cost=res.cost,
+        solve_time=elapsed,
+        criterion=criterion,
+        statuses=statuses,
+        stance=stance,
+    )
+
+
+def _not_found(
+    stance: Contact,
+    status: StepStatus,
+    message: str,
+    elapsed: float,
+    criterion: str,
+    statuses: tuple[str, ...],
+    latest: float,
+) -> StepPlan:
+    return StepPlan(
+        found=False,
+        status=status,
+        message=message,
+        contact=None,
+        index=None,
+        step_time=math.nan,
+        step_time_range=(math.nan, latest),
+        cop_takeoff=None,
+        cop_landing=None,
+        omega_i=None,
+        lambda_i=None,
+        alpha=None,
+        solution=None,
+        cost=None,
+        solve_time=elapsed,
+        criterion=criterion,
+        statuses=statuses,
+        stance=stance,
+    )
+
+
+__all__ = ["CRITERIA", "StepPlan", "StepStatus", "candidate_contacts", "plan_pairs", "plan_step"]

@@ -1,0 +1,383 @@
+r"""Compiled one-step plan for one (stance, landing) pair: cost-optimal profile, step time, takeoff CoP.
+
+1. **Cost-optimal profile** (no swing-time limit). Flat ground: the zero-step
+   problem on :math:`\operatorname{conv}(S \cup \{\mathbf{r}_f\})` (k = 1),
+   solved exactly by :func:`vhip.solvers.dedicated.kernel.optimize_rows`;
+   any :math:`\beta` of :func:`vhip.stepping.core.beta_range` at its
+   :math:`\omega_i` then gives a valid plan, so its step times form the range
+   :math:`[t_{sw}(\beta_{hi}), t_{sw}(\beta_{lo})]`. Height change: the cost of
+   the zero-step problem at a fixed switch ratio, minimised over
+   :math:`\alpha` (:data:`ALPHA_SCAN` samples, then golden section).
+2. **Step time.** The earliest time of that range not before the minimum
+   swing time :math:`T` (the foot lands as soon as it may), found by
+   bisection (:math:`t_{sw}` decreases in :math:`\beta`).
+3. **Swing-time limit binding** (:math:`t_{sw}(\beta_{lo}) < T`): the
+   latest-step profile (:func:`vhip.stepping.timing.latest_step`) steps at
+   :math:`t_{\max} \geq T` or no plan exists (:data:`SWING_TIME_TOO_LONG`);
+   the controller follows that profile (the most time margin); :func:`vhip.stepping.plan.plan_step`
+   takes, between the two profiles, the first blend (stiffnesses mixed linearly,
+   then :math:`h = 0` restored along the polytope's extreme points at its
+   :math:`\omega_i`) whose latest step reaches :math:`T` is the plan
+   (bisection). Its cost is an upper bound of the optimum (see STEPPING_STATUS.md
+   for the measured gap to IPOPT).
+4. **Takeoff CoP** :math:`\mathbf{r}_i = \mathbf{r}_f + (\boldsymbol{\xi} -
+   \mathbf{r}_f) / (1 - \alpha)`, lifted onto the stance plane.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .._jit import jit, warmup
+from ..model.frame import lift_onto_plane
+from ..problem.boundedness import boundedness_residual_scaled, packed_grid, stiffness_variation_cost
+from ..problem.polytope import extreme_points, fill_rows, linear_status
+from ..problem.status import Code
+from ..solvers.dedicated.kernel import check_rows, optimize_rows, workspace
+from .core import alpha_rows, beta_range, prepare_rows, state_of
+from .model import MAX_VERTICES
+from .timing import latest_step, root_between, switch_time
+from .verdict import FLAT_TOLERANCE, SWING_TIME_TOO_LONG, alpha_search, hull_omega_range
+
+ALPHA_SCAN = 12
+"""Samples of the switch ratio of the height-change plan before its golden-section refinement."""
+
+ALPHA_GOLDEN = 30
+"""Golden-section iterations of the height-change plan."""
+
+BISECTIONS = 50
+"""Bisection steps of the step time (on beta) and of the blend (on its weight)."""
+
+_INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+class StepKernelResult(NamedTuple):
+    """What :func:`plan_pair` returns (the kernel's tuple, named)."""
+
+    code: int
+    """``Code.OPTIMAL`` / ``Code.FEASIBLE`` (swing-time limit binding), or why not."""
+    iterations: int
+    cost: float
+    """Cost (32) of the profile [s^-4]."""
+    omega_i: float
+    lambda_i: float
+    alpha: float
+    """Switch ratio of the plan."""
+    step_time: float
+    """Planned step time [s] (0: step now)."""
+    earliest: float
+    """Earliest step time of the profile [s]."""
+    latest: float
+    """Latest step time of the profile [s] (with a binding limit: the latest over every plan)."""
+    cop_x: float
+    """Takeoff CoP r_i, world [m]."""
+    cop_y: float
+    cop_z: float
+    zbar: float
+    r"""Initial height of the zero-step problem solved: :math:`\bar{z}_\alpha` [m]."""
+    zbar_deriv: float
+    omega_min: float
+    """Omega range of the zero-step problem solved [s^-1]."""
+    omega_max: float
+
+
+@jit(inline="always")
+def _fail(code, latest):
+    return (code, 0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, latest, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@jit
+def _solve_alpha(rows, nv, st, alpha, lim, grid, lo, hi, ws, iws, phi, lambdas, max_iter):
+    n = grid.shape[1] - 1
+    delta = grid[1, :n]
+    w_min, w_max, zg, zdg = alpha_rows(rows, nv, st, alpha, lim, delta, lo, hi)
+    code = check_rows(delta, lo, hi, zg, zdg, ws)
+    if code != Code.FEASIBLE_VERDICT.value:
+        return code, 0, math.inf, 0.0
+    empty = np.empty(0)
+    code, it, cost, omega, _ = optimize_rows(grid, lo, hi, zg, zdg, empty, max_iter, phi, lambdas, ws, iws)
+    if code != Code.OPTIMAL.value and code != Code.FEASIBLE.value:
+        return code, it, math.inf, 0.0
+    return code, it, cost, omega
+
+
+@jit
+def _blend_time(tau, phi_a, phi_b, st, rows, nv, lim, grid, lo, hi, work):
+    """Latest step time of the blend ``(1 - tau) phi_a + tau phi_b`` with h = 0 restored (profile in work[2])."""
+    n = grid.shape[1] - 1
+    s = grid[0]
+    delta = grid[1, :n]
+    g = lim.gravity
+    blend = work[0]
+    for i in range(n + 1):
+        blend[i] = (1.0 - tau) * phi_a[i] + tau * phi_b[i]
+    omega = math.sqrt(blend[n])
+    fill_rows(delta, lim.lambda_min, lim.lambda_max, g, lim.z_low, lim.z_high, omega, omega, lo, hi)
+    if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
+        return -1.0, 0.0
+    b_lo, b_hi = beta_range(rows, nv, st[0], st[1], st[2], st[3], omega)
+    if b_lo > b_hi:
+        return -1.0, 0.0
+    extreme_points(lo, hi, work[3], work[4])
+    zg = st[4] / g
+    zdg = st[5] / g
+    target = -st[6] * b_lo / g
+    if boundedness_residual_scaled(blend, delta, zg, zdg) < target:
+        root_between(work[3], blend, delta, zg, zdg, target, work[2])
+    else:
+        root_between(blend, work[4], delta, zg, zdg, target, work[2])
+    if abs(boundedness_residual_scaled(work[2], delta, zg, zdg) - target) > 1e-10:
+        return -1.0, 0.0
+    t, _ = switch_time(work[2], s, b_lo)
+    return t, b_lo
+
+
+@jit
+def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter, latest_when_binding, out):
+    """Plan one step from the stance polygon ``verts`` to ``pairs[0]`` (module docstring).
+
+    Args:
+        com, comd: CoM position [m] and velocity [m/s], world frame.
+        verts, nv: Stance polygon's world-horizontal vertices (CCW) [m].
+        pairs: :data:`~vhip.stepping.model.PAIR_DTYPE` array (element 0 is used).
+        limits: :data:`~vhip.problem.capture_problem.LIMITS_DTYPE` array (element 0).
+        grid: Packed grid.
+        min_step_time: :math:`T \\geq 0` [s].
+        max_iter: Newton iteration cap.
+        latest_when_binding: With a binding swing-time limit, follow the latest-step profile itself
+            (the most time margin: the controller's choice) rather than the cheapest blend that meets it.
+        out: Output of 2 N + 1 values: ``phi`` then ``lambdas`` (zeros when not found).
+
+    Returns:
+        The fields of :class:`StepKernelResult`, in order.
+    """
+    pair = pairs[0]
+    lim = limits[0]
+    n = grid.shape[1] - 1
+    s = grid[0]
+    delta = grid[1, :n]
+    g = lim.gravity
+    for i in range(2 * n + 1):
+        out[i] = 0.0
+    phi = out[: n + 1]
+    lambdas = out[n + 1 :]
+    for i in range(3):
+        if not (math.isfinite(com[i]) and math.isfinite(comd[i])):
+            return _fail(Code.STATE_NOT_FINITE.value, -1.0)
+    st = state_of(com, comd, pair)
+    cx, cy, vx, vy, zbar, zbar_d, dh = st
+    if not zbar > 0.0:
+        return _fail(Code.BELOW_SURFACE.value, -1.0)
+    cap = math.sqrt(lim.lambda_max)
+    rows = np.zeros((4, MAX_VERTICES + 2))
+    prepare_rows(verts, nv, pair, rows)
+    w_lo, w_hi = hull_omega_range(verts, nv, st, pair, cap)
+    lo = np.empty(n + 1)
+    hi = np.empty(n + 1)
+    ws, iws = workspace(n)
+    flat = abs(dh) <= FLAT_TOLERANCE
+    iters = 0
+    alpha_best = 0.0
+    zbar_solved = zbar
+    w_min = w_lo
+    w_max = w_hi
+    if flat:
+        fill_rows(delta, lim.lambda_min, lim.lambda_max, g, lim.z_low, lim.z_high, w_lo, w_hi, lo, hi)
+        code = check_rows(delta, lo, hi, zbar / g, zbar_d / g, ws)
+        if code != Code.FEASIBLE_VERDICT.value:
+            return _fail(code, -1.0)
+        empty = np.empty(0)
+        code, iters, cost, omega, _ = optimize_rows(
+            grid, lo, hi, zbar / g, zbar_d / g, empty, max_iter, phi, lambdas, ws, iws
+        )
+        if code != Code.OPTIMAL.value and code != Code.FEASIBLE.value:
+            return _fail(code, -1.0)
+        b_lo, b_hi = beta_range(rows, nv, cx, cy, vx, vy, omega)
+        b_lo = min(b_lo, b_hi)
+    else:
+        code0, _ = alpha_search(rows, nv, st, lim, grid)
+        if code0 != Code.FEASIBLE_VERDICT.value:
+            return _fail(code0, -1.0)
+        trial = np.empty(2 * n + 1)
+        best_cost = math.inf
+        best_k = -1
+        omega = 0.0
+        code = Code.FAILURE.value
+        for k in range(ALPHA_SCAN):
+            a_k = k / (ALPHA_SCAN - 1)
+            c_k, it, cost_k, om_k = _solve_alpha(
+                rows, nv, st, a_k, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+            )
+            iters += it
+            if cost_k < best_cost:
+                best_cost, best_k, omega, alpha_best, code = cost_k, k, om_k, a_k, c_k
+                for i in range(2 * n + 1):
+                    out[i] = trial[i]
+        # refine around the best sample (or around the feasible alpha of the verdict)
+        if best_k < 0:
+            _, alpha_seed = alpha_search(rows, nv, st, lim, grid)
+            a = max(alpha_seed - 1.0 / (ALPHA_SCAN - 1), 0.0)
+            b = min(alpha_seed + 1.0 / (ALPHA_SCAN - 1), 1.0)
+            c_k, it, cost_k, om_k = _solve_alpha(
+                rows, nv, st, alpha_seed, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+            )
+            if cost_k < best_cost:
+                best_cost, omega, alpha_best, code = cost_k, om_k, alpha_seed, c_k
+                for i in range(2 * n + 1):
+                    out[i] = trial[i]
+        else:
+            a = max(best_k - 1, 0) / (ALPHA_SCAN - 1)
+            b = min(best_k + 1, ALPHA_SCAN - 1) / (ALPHA_SCAN - 1)
+        x1 = b - _INV_PHI * (b - a)
+        x2 = a + _INV_PHI * (b - a)
+        _, _, f1, o1 = _solve_alpha(rows, nv, st, x1, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter)
+        _, _, f2, o2 = _solve_alpha(rows, nv, st, x2, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter)
+        for _ in range(ALPHA_GOLDEN):
+            if f1 <= f2:
+                b, x2, f2 = x2, x1, f1
+                x1 = b - _INV_PHI * (b - a)
+                _, _, f1, o1 = _solve_alpha(
+                    rows, nv, st, x1, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+                )
+            else:
+                a, x1, f1 = x1, x2, f2
+                x2 = a + _INV_PHI * (b - a)
+                _, _, f2, o2 = _solve_alpha(
+                    rows, nv, st, x2, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+                )
+        x = 0.5 * (a + b)
+        c_k, it, cost_k, om_k = _solve_alpha(
+            rows, nv, st, x, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+        )
+        if cost_k < best_cost:
+            best_cost, omega, alpha_best, code = cost_k, om_k, x, c_k
+            for i in range(2 * n + 1):
+                out[i] = trial[i]
+        if best_cost == math.inf:
+            return _fail(Code.FAILURE.value, -1.0)
+        cost = best_cost
+        b_lo = b_hi = alpha_best * omega
+        zbar_solved = zbar - alpha_best * dh
+        w_min, w_max, _, _ = alpha_rows(rows, nv, st, alpha_best, lim, delta, lo, hi)
+    latest, _ = switch_time(phi, s, b_lo)
+    earliest, _ = switch_time(phi, s, b_hi)
+    beta = b_hi
+    if latest >= min_step_time:
+        if earliest < min_step_time:
+            lo_b, hi_b = b_lo, b_hi  # t(lo_b) >= T > t(hi_b)
+            for _ in range(BISECTIONS):
+                mid = 0.5 * (lo_b + hi_b)
+                t_mid, _ = switch_time(phi, s, mid)
+                if t_mid >= min_step_time:
+                    lo_b = mid
+                else:
+                    hi_b = mid
+            beta = lo_b
+    else:
+        # swing-time limit binding: latest-step profile, then the first blend that reaches T
+        best = np.empty(n + 1)
+        t_max, _, _ = latest_step(rows, nv, st, lim, grid, max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap), best)
+        if t_max < min_step_time:
+            return _fail(SWING_TIME_TOO_LONG, t_max)
+        work = np.empty((5, n + 1))
+        start = np.empty(n + 1)
+        for i in range(n + 1):
+            start[i] = phi[i]
+        t_hi_blend, b_hi_blend = _blend_time(1.0, start, best, st, rows, nv, lim, grid, lo, hi, work)
+        tau_lo, tau_hi = 0.0, 1.0
+        final = np.empty(n + 1)
+        if t_hi_blend >= min_step_time and not latest_when_binding:
+            for i in range(n + 1):
+                final[i] = work[2, i]
+            beta = b_hi_blend
+            for _ in range(BISECTIONS):
+                mid = 0.5 * (tau_lo + tau_hi)
+                t_mid, b_mid = _blend_time(mid, start, best, st, rows, nv, lim, grid, lo, hi, work)
+                if t_mid >= min_step_time:
+                    tau_hi = mid
+                    beta = b_mid
+                    for i in range(n + 1):
+                        final[i] = work[2, i]
+                else:
+                    tau_lo = mid
+        else:
+            for i in range(n + 1):
+                final[i] = best[i]
+            omega_t = math.sqrt(best[n])
+            beta, _ = beta_range(rows, nv, cx, cy, vx, vy, omega_t)
+            if dh < 0.0:
+                # the step-down search may have used a larger beta: recover it from h = -dh beta / g
+                beta = -g * boundedness_residual_scaled(best, delta, zbar / g, zbar_d / g) / dh
+        for i in range(n + 1):
+            phi[i] = final[i]
+        for j in range(n):
+            lambdas[j] = (phi[j + 1] - phi[j]) / delta[j]
+        omega = math.sqrt(phi[n])
+        cost = stiffness_variation_cost(phi, delta)
+        code = Code.FEASIBLE.value
+        latest, _ = switch_time(phi, s, beta)
+        earliest = latest
+        alpha_best = beta / omega
+        zbar_solved = zbar - alpha_best * dh
+        w_min = w_max = omega
+    step_time, _ = switch_time(phi, s, beta)
+    alpha = min(beta / omega, 1.0)
+    if flat:
+        alpha_best = alpha
+    rf = pair.landing
+    if alpha < 1.0:
+        xi_x = cx + vx / omega
+        xi_y = cy + vy / omega
+        hx = rf[0] + xi_x / (1.0 - alpha)
+        hy = rf[1] + xi_y / (1.0 - alpha)
+        ps = pair.stance_point
+        ns = pair.stance_normal
+        hz = ps[2] + lift_onto_plane(hx - ps[0], hy - ps[1], ns[0], ns[1], ns[2])
+    else:
+        hx, hy, hz = rf[0], rf[1], rf[2]
+        step_time = 0.0
+    return (
+        code,
+        iters,
+        cost,
+        omega,
+        lambdas[n - 1],
+        alpha_best,
+        step_time,
+        earliest,
+        latest,
+        hx,
+        hy,
+        hz,
+        zbar_solved,
+        zbar_d,
+        w_min,
+        w_max,
+    )
+
+
+@warmup("one-step plan")
+def _warmup() -> None:
+    from ..problem.capture_problem import ProblemLimits
+    from .model import PAIR_DTYPE
+
+    verts = np.array([[0.12, 0.06], [-0.12, 0.06], [-0.12, -0.06], [0.12, -0.06]])
+    record = ProblemLimits(0.981, 19.62, 0.8).record
+    out = np.empty(21)
+    for landing, dh, step in (((0.45, 0.0, 0.0), 0.0, 0.0), ((0.45, 0.0, 0.0), 0.0, 0.3), ((0.3, 0.0, 0.15), 0.15, 0.2)):
+        pairs = np.zeros(1, PAIR_DTYPE)
+        pairs["landing"] = landing
+        pairs["stance_normal"] = (0.0, 0.0, 1.0)
+        pairs["height_change"] = dh
+        pairs.setflags(write=False)  # as landing_pairs and horizontal_vertices keep them
+        verts.setflags(write=False)
+        plan_pair(
+            np.array([0.0, 0.0, 0.8]), np.array([1.0, 0.0, 0.0]), verts, 4, pairs, record, packed_grid(10), step, 200,
+            False, out
+        )
+
+
+__all__ = ["ALPHA_GOLDEN", "ALPHA_SCAN", "BISECTIONS", "StepKernelResult", "plan_pair"]
