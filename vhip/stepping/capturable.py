@@ -162,7 +162,11 @@ def one_step_codes(
 
 
 def codes_for(
-    stance: Contact, pairs: NDArray[Any], coms: NDArray[np.float64], comds: NDArray[np.float64], data: StepSetup
+    stance: Contact,
+    pairs: NDArray[Any],
+    coms: NDArray[np.float64],
+    comds: NDArray[np.float64],
+    data: StepSetup,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
     """:func:`one_step_codes` on validated data (the compiled batch)."""
     ensure_compiled()
@@ -170,7 +174,16 @@ def codes_for(
     codes = np.empty((len(coms), len(pairs)), np.int64)
     latest = np.empty((len(coms), len(pairs)))
     batch_codes(
-        coms, comds, verts, len(verts), pairs, data.limits.record, data.limits.grid, data.min_step_time, codes, latest
+        coms,
+        comds,
+        verts,
+        len(verts),
+        pairs,
+        data.limits.record,
+        data.limits.grid,
+        data.min_step_time,
+        codes,
+        latest,
     )
     return codes, latest
 

@@ -32,11 +32,9 @@ thread-safe; :meth:`StepStabilizer.reset` returns it to the initial stance.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validation as check
@@ -48,7 +46,7 @@ from ..exceptions import NoSolutionFound, ProblemError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from .capturable import landing_pairs, setup
-from .model import OVERLAP_TOLERANCE, polygons_overlap, check_stance, horizontal_vertices
+from .model import OVERLAP_TOLERANCE, check_stance, horizontal_vertices, polygons_overlap
 from .plan import CRITERIA, StepPlan, candidate_contacts, plan_pairs
 
 COP_TOLERANCE = 1e-9
@@ -235,7 +233,9 @@ class StepStabilizer(Controller):
     def _plan(self, footholds: list[Contact], com: Any, comd: Any, min_step_time: float) -> StepPlan:
         data = self._data._replace(min_step_time=min_step_time)
         pairs = landing_pairs(self.stance, footholds, "candidates")
-        plan = plan_pairs(self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True)
+        plan = plan_pairs(
+            self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True
+        )
         self.last_plan = plan
         return plan
 

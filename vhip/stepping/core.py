@@ -1,4 +1,4 @@
-r"""Compiled building blocks of the one-step problem: the state, the rows, the problem at a fixed switch ratio.
+r"""Compiled building blocks of the one-step problem: state, rows, the problem at a fixed switch ratio.
 
 Everything is relative to the landing point :math:`\mathbf{r}_f` in
 world-horizontal coordinates (the one-step problem has a constant CoP
@@ -53,7 +53,7 @@ class OneStepState(NamedTuple):
 
 @jit(inline="always")
 def state_of(com, comd, pair):
-    """The fields of :class:`OneStepState` for a CoM state and a :data:`~vhip.stepping.model.PAIR_DTYPE` element."""
+    """Fields of :class:`OneStepState` for a CoM state and a :data:`~vhip.stepping.model.PAIR_DTYPE` item."""
     rf = pair.landing
     ps = pair.stance_point
     ns = pair.stance_normal
@@ -114,12 +114,28 @@ def alpha_rows(rows, nv, st, alpha, limits, delta, lo, hi) -> tuple[float, float
     for r in range(nv):
         rows[ROW_B, r] = scale * rows[ROW_BS, r]
     w_min, w_max = omega_bounds(
-        rows[ROW_A0 : ROW_A1 + 1, :nv].T, rows[ROW_B, :nv], 1.0, 0.0, cx, cy, vx, vy, 1.0,
+        rows[ROW_A0 : ROW_A1 + 1, :nv].T,
+        rows[ROW_B, :nv],
+        1.0,
+        0.0,
+        cx,
+        cy,
+        vx,
+        vy,
+        1.0,
         math.sqrt(limits.lambda_max),
     )
     fill_rows(
-        delta, limits.lambda_min, limits.lambda_max, limits.gravity, limits.z_low, limits.z_high, w_min, w_max,
-        lo, hi,
+        delta,
+        limits.lambda_min,
+        limits.lambda_max,
+        limits.gravity,
+        limits.z_low,
+        limits.z_high,
+        w_min,
+        w_max,
+        lo,
+        hi,
     )
     g = limits.gravity
     return w_min, w_max, (zbar - alpha * dh) / g, zbar_d / g

@@ -110,7 +110,7 @@ def stance_rows(verts, nv, ox, oy, A, b) -> None:
 
 @jit
 def hull_rows(verts, nv, ox, oy, A, b) -> int:
-    r"""Rows of :math:`\operatorname{conv}(S \cup \{\mathbf{r}_f\})`, relative to :math:`\mathbf{r}_f = (o_x, o_y)`.
+    r"""Rows of :math:`\mathrm{conv}(S \cup \{\mathbf{r}_f\})` relative to :math:`(o_x, o_y) = \mathbf{r}_f`.
 
     The edges of the CCW polygon :math:`S` that :math:`\mathbf{r}_f` sees
     (:math:`b_i < 0`: outside their half-plane) form one chain; the hull keeps

@@ -177,14 +177,16 @@ class StepPlan:
 
 
 def candidate_contacts(candidates: Any) -> list[Contact]:
-    """The candidate footholds as a list: a sequence of Contacts or a :class:`vhip.stepping.maps.FootholdGrid`."""
+    """Candidate footholds as a list: Contacts, or a :class:`vhip.stepping.maps.FootholdGrid`."""
     contacts = getattr(candidates, "contacts", None)
     if callable(contacts):
         return list(contacts())
     if isinstance(candidates, Contact):
         return [candidates]
     if isinstance(candidates, (str, bytes)) or not isinstance(candidates, Sequence | np.ndarray):
-        raise ProblemError("candidates", candidates, "must be a list of vhip.Contact footholds or a FootholdGrid")
+        raise ProblemError(
+            "candidates", candidates, "must be a list of vhip.Contact footholds or a FootholdGrid"
+        )
     return list(candidates)
 
 
@@ -264,17 +266,37 @@ def plan_pairs(
     for k in range(len(pairs)):
         out = np.empty(2 * n + 1)
         res = StepKernelResult._make(
-            plan_pair(com, comd, verts, len(verts), pairs[k : k + 1], limits.record, limits.grid,
-                      data.min_step_time, max_iterations, latest_when_binding, out)
+            plan_pair(
+                com,
+                comd,
+                verts,
+                len(verts),
+                pairs[k : k + 1],
+                limits.record,
+                limits.grid,
+                data.min_step_time,
+                max_iterations,
+                latest_when_binding,
+                out,
+            )
         )
         if res.code == Code.BELOW_SURFACE:
             elapsed = time.perf_counter() - start
-            return _not_found(stance, StepStatus.BELOW_SURFACE, "CoM is not above the stance surface", elapsed,
-                              criterion, ("below_surface",) * len(pairs), -1.0)
+            return _not_found(
+                stance,
+                StepStatus.BELOW_SURFACE,
+                "CoM is not above the stance surface",
+                elapsed,
+                criterion,
+                ("below_surface",) * len(pairs),
+                -1.0,
+            )
         if res.code == Code.STATE_NOT_FINITE:
             raise StateError("com", com.tolist(), "must be finite")
         if res.code in (Code.OPTIMAL, Code.FEASIBLE):
-            statuses.append(StepStatus.OPTIMAL.value if res.code == Code.OPTIMAL else StepStatus.FEASIBLE.value)
+            statuses.append(
+                StepStatus.OPTIMAL.value if res.code == Code.OPTIMAL else StepStatus.FEASIBLE.value
+            )
             key = _score(criterion, res, stance, contacts[k])
             if best is None or key < best[0]:
                 best = (key, k, res, out)

@@ -93,7 +93,7 @@ def _fail(code, latest):
 def _solve_alpha(rows, nv, st, alpha, lim, grid, lo, hi, ws, iws, phi, lambdas, max_iter):
     n = grid.shape[1] - 1
     delta = grid[1, :n]
-    w_min, w_max, zg, zdg = alpha_rows(rows, nv, st, alpha, lim, delta, lo, hi)
+    _, _, zg, zdg = alpha_rows(rows, nv, st, alpha, lim, delta, lo, hi)
     code = check_rows(delta, lo, hi, zg, zdg, ws)
     if code != Code.FEASIBLE_VERDICT.value:
         return code, 0, math.inf, 0.0
@@ -106,7 +106,7 @@ def _solve_alpha(rows, nv, st, alpha, lim, grid, lo, hi, ws, iws, phi, lambdas, 
 
 @jit
 def _blend_time(tau, phi_a, phi_b, st, rows, nv, lim, grid, lo, hi, work):
-    """Latest step time of the blend ``(1 - tau) phi_a + tau phi_b`` with h = 0 restored (profile in work[2])."""
+    """Latest step time of the blend ``(1 - tau) phi_a + tau phi_b``, h restored (profile in ``work[2]``)."""
     n = grid.shape[1] - 1
     s = grid[0]
     delta = grid[1, :n]
@@ -233,19 +233,23 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
             b = min(best_k + 1, ALPHA_SCAN - 1) / (ALPHA_SCAN - 1)
         x1 = b - _INV_PHI * (b - a)
         x2 = a + _INV_PHI * (b - a)
-        _, _, f1, o1 = _solve_alpha(rows, nv, st, x1, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter)
-        _, _, f2, o2 = _solve_alpha(rows, nv, st, x2, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter)
+        _, _, f1, _ = _solve_alpha(
+            rows, nv, st, x1, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+        )
+        _, _, f2, _ = _solve_alpha(
+            rows, nv, st, x2, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+        )
         for _ in range(ALPHA_GOLDEN):
             if f1 <= f2:
                 b, x2, f2 = x2, x1, f1
                 x1 = b - _INV_PHI * (b - a)
-                _, _, f1, o1 = _solve_alpha(
+                _, _, f1, _ = _solve_alpha(
                     rows, nv, st, x1, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
                 )
             else:
                 a, x1, f1 = x1, x2, f2
                 x2 = a + _INV_PHI * (b - a)
-                _, _, f2, o2 = _solve_alpha(
+                _, _, f2, _ = _solve_alpha(
                     rows, nv, st, x2, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
                 )
         x = 0.5 * (a + b)
@@ -279,7 +283,9 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
     else:
         # swing-time limit binding: latest-step profile, then the first blend that reaches T
         best = np.empty(n + 1)
-        t_max, _, _ = latest_step(rows, nv, st, lim, grid, max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap), best)
+        t_max, _, _ = latest_step(
+            rows, nv, st, lim, grid, max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap), best
+        )
         if t_max < min_step_time:
             return _fail(SWING_TIME_TOO_LONG, t_max)
         work = np.empty((5, n + 1))
@@ -367,7 +373,11 @@ def _warmup() -> None:
     verts = np.array([[0.12, 0.06], [-0.12, 0.06], [-0.12, -0.06], [0.12, -0.06]])
     record = ProblemLimits(0.981, 19.62, 0.8).record
     out = np.empty(21)
-    for landing, dh, step in (((0.45, 0.0, 0.0), 0.0, 0.0), ((0.45, 0.0, 0.0), 0.0, 0.3), ((0.3, 0.0, 0.15), 0.15, 0.2)):
+    for landing, dh, step in (
+        ((0.45, 0.0, 0.0), 0.0, 0.0),
+        ((0.45, 0.0, 0.0), 0.0, 0.3),
+        ((0.3, 0.0, 0.15), 0.15, 0.2),
+    ):
         pairs = np.zeros(1, PAIR_DTYPE)
         pairs["landing"] = landing
         pairs["stance_normal"] = (0.0, 0.0, 1.0)
@@ -375,8 +385,17 @@ def _warmup() -> None:
         pairs.setflags(write=False)  # as landing_pairs and horizontal_vertices keep them
         verts.setflags(write=False)
         plan_pair(
-            np.array([0.0, 0.0, 0.8]), np.array([1.0, 0.0, 0.0]), verts, 4, pairs, record, packed_grid(10), step, 200,
-            False, out
+            np.array([0.0, 0.0, 0.8]),
+            np.array([1.0, 0.0, 0.0]),
+            verts,
+            4,
+            pairs,
+            record,
+            packed_grid(10),
+            step,
+            200,
+            False,
+            out,
         )
 
 

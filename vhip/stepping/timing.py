@@ -91,8 +91,10 @@ _INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
 
 @jit
 def _split_profile(lo, hi, a, b, p, top, stiff, phi):
-    """Profile with phi_{a+1} = p: rows a+1..b-1 at their lower bounds, row b free up to phi_{b+1} = top, rows
-    above at their upper bounds; below, the stiffest (``stiff``) or the softest profile of the rows 0..a ending at p.
+    """Profile with phi_{a+1} = p, rows a+1..b-1 at their lower bounds, row b free up to phi_{b+1} = top.
+
+    Rows above b are at their upper bounds; below, the stiffest (``stiff``) or the softest profile of the
+    rows 0..a ending at p.
     """
     n = lo.shape[0] - 1
     phi[0] = 0.0
@@ -330,7 +332,7 @@ def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
 
 @jit
 def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work):
-    """Latest step at a fixed omega_i and beta (profile in ``work[3]``), or -1 if h cannot reach its target."""
+    """Latest step at fixed omega_i and beta (profile in ``work[3]``), or -1 if h cannot reach its target."""
     n = lo.shape[0] - 1
     target = -dh * beta / g
     if h_stiff > target + ROOT_TOLERANCE or h_soft < target - ROOT_TOLERANCE:
@@ -363,7 +365,9 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
     s = grid[0]
     delta = grid[1, :n]
     g = limits.gravity
-    fill_rows(delta, limits.lambda_min, limits.lambda_max, g, limits.z_low, limits.z_high, omega, omega, lo, hi)
+    fill_rows(
+        delta, limits.lambda_min, limits.lambda_max, g, limits.z_low, limits.z_high, omega, omega, lo, hi
+    )
     if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
         return -1.0, 0.0
     b_lo, b_hi = beta_range(rows, nv, cx, cy, vx, vy, omega)
@@ -371,7 +375,6 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
         return -1.0, 0.0
     phi_min = work[0]
     phi_max = work[1]
-    phi = work[2]
     extreme_points(lo, hi, phi_min, phi_max)
     zg = zbar / g
     zdg = zbar_d / g
@@ -385,12 +388,18 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
         return t, b_lo
     # step down: golden section over beta
     a, b = b_lo, b_hi
-    best_t, best_beta = _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work), b_lo
+    best_t, best_beta = (
+        _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work),
+        b_lo,
+    )
     for i in range(n + 1):
         best[i] = work[3, i]
     x1 = b - _INV_PHI * (b - a)
     x2 = a + _INV_PHI * (b - a)
-    f1, f2 = _at_beta(x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work), _at_beta(x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
+    f1, f2 = (
+        _at_beta(x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work),
+        _at_beta(x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work),
+    )
     for _ in range(BETA_ITERATIONS):
         if f1 >= f2:
             b, x2, f2 = x2, x1, f1

@@ -59,7 +59,7 @@ _INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
 
 @jit
 def hull_omega_range(verts, nv, st, pair, cap):
-    r"""Eq. (43) on :math:`\operatorname{conv}(S \cup \{\mathbf{r}_f\})` with k = 1: ``(omega_min, omega_max)``."""
+    r"""Eq. (43) on :math:`\mathrm{conv}(S \cup \{\mathbf{r}_f\})`, k = 1: ``(omega_min, omega_max)``."""
     A = np.empty((nv + 2, 2))
     b = np.empty(nv + 2)
     k = hull_rows(verts, nv, pair.landing[0], pair.landing[1], A, b)
@@ -165,8 +165,16 @@ def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, rows,
         lo = np.empty(n + 1)
         hi = np.empty(n + 1)
         fill_rows(
-            delta, limits.lambda_min, limits.lambda_max, limits.gravity, limits.z_low, limits.z_high, w_lo,
-            w_hi, lo, hi,
+            delta,
+            limits.lambda_min,
+            limits.lambda_max,
+            limits.gravity,
+            limits.z_low,
+            limits.z_high,
+            w_lo,
+            w_hi,
+            lo,
+            hi,
         )
         ws, _ = workspace(n)
         code = check_rows(delta, lo, hi, st[4] / limits.gravity, st[5] / limits.gravity, ws)
@@ -191,7 +199,9 @@ def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, code
     lim = limits[0]
     for i in range(coms.shape[0]):
         for k in range(pairs.shape[0]):
-            code, t = one_step_code(coms[i], comds[i], verts, nv, pairs[k], lim, grid, min_step_time, rows, best)
+            code, t = one_step_code(
+                coms[i], comds[i], verts, nv, pairs[k], lim, grid, min_step_time, rows, best
+            )
             codes[i, k] = code
             latest[i, k] = t
 
