@@ -479,7 +479,249 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best):
                 best_t, best_w, best_b = f2, x2, b2
                 for i in range(n + 1):
                     best[i] = cand[i]
+    if st[6] >= 0.0:
+        best_t, best_w, best_b = refine(rows, nv, st, limits, grid, w_lo, w_hi, best_w, best_t, best)
     return best_t, best_w, best_b
+
+
+# Local refinement: hill climbing over bound patterns ----------------------------------------------
+
+REFINE_ROUNDS = 2
+"""Rounds of (pattern hill climbing, golden section over omega_i with the pattern fixed)."""
+
+REFINE_MOVES = 40
+"""Largest number of accepted moves of one hill climb."""
+
+
+@jit
+def _pattern_time(lo, hi, pat, a, b, s, delta, zg, zdg, target, beta, phi):
+    """Step time of the profile whose increments are ``pat`` (0 lower, 1 upper bound) except rows a < b,
+    which share the rest so that h = ``target`` (exact root); -1 when no such profile exists."""
+    n = lo.shape[0] - 1
+    rest = hi[n]
+    for r in range(n):
+        if r != a and r != b:
+            rest -= hi[r] if pat[r] == 1 else lo[r]
+    x_lo = max(lo[a], rest - hi[b])
+    x_hi = min(hi[a], rest - lo[b])
+    if x_lo > x_hi:
+        return -1.0
+    f_lo = _pattern_residual(lo, hi, pat, a, b, x_lo, rest, delta, zg, zdg, target, phi)
+    f_hi = _pattern_residual(lo, hi, pat, a, b, x_hi, rest, delta, zg, zdg, target, phi)
+    if f_lo < 0.0 or f_hi > 0.0:
+        return -1.0
+    t_lo, t_hi = x_lo, x_hi
+    x = x_hi if f_hi == 0.0 else x_lo
+    side = 0
+    if f_lo != 0.0 and f_hi != 0.0:
+        for _ in range(80):
+            x = (t_lo * f_hi - t_hi * f_lo) / (f_hi - f_lo)
+            f = _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi)
+            if abs(f) <= ROOT_TOLERANCE or t_hi - t_lo <= 1e-15 * (1.0 + abs(t_hi)):
+                break
+            if f > 0.0:
+                t_lo, f_lo = x, f
+                if side == 1:
+                    f_hi *= 0.5
+                side = 1
+            else:
+                t_hi, f_hi = x, f
+                if side == -1:
+                    f_lo *= 0.5
+                side = -1
+    _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi)
+    t, _ = switch_time(phi, s, beta)
+    return t
+
+
+@jit
+def _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi):
+    n = lo.shape[0] - 1
+    acc = 0.0
+    phi[0] = 0.0
+    for r in range(n):
+        if r == a:
+            d = x
+        elif r == b:
+            d = rest - x
+        else:
+            d = hi[r] if pat[r] == 1 else lo[r]
+        acc += d
+        phi[r + 1] = acc
+    return _residual(phi, delta, zg, zdg, target)
+
+
+@jit
+def _omega_setup(omega, rows, nv, st, limits, grid, lo, hi):
+    """Rows at a fixed omega_i, beta = its lowest value, and the h target; ``(ok, beta, target)``."""
+    n = grid.shape[1] - 1
+    g = limits.gravity
+    fill_rows(
+        grid[1, :n],
+        limits.lambda_min,
+        limits.lambda_max,
+        g,
+        limits.z_low,
+        limits.z_high,
+        omega,
+        omega,
+        lo,
+        hi,
+    )
+    if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
+        return False, 0.0, 0.0
+    b_lo, b_hi = beta_range(rows, nv, st[0], st[1], st[2], st[3], omega)
+    if b_lo > b_hi:
+        return False, 0.0, 0.0
+    return True, b_lo, -st[6] * b_lo / g
+
+
+@jit
+def _hill_climb(lo, hi, pat, ab, s, delta, zg, zdg, target, beta, phi, best):
+    """Improve a pattern (``pat``, free rows ``ab``) by single flips and free-row moves; returns its time."""
+    n = lo.shape[0] - 1
+    cur = _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
+    if cur > -1.0:
+        for i in range(n + 1):
+            best[i] = phi[i]
+    for _ in range(REFINE_MOVES):
+        move_t = cur
+        move_kind = -1
+        move_r = -1
+        move_bound = 0
+        for r in range(1, n):
+            if r == ab[0] or r == ab[1]:
+                continue
+            pat[r] = 1 - pat[r]
+            t = _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
+            pat[r] = 1 - pat[r]
+            if t > move_t + 1e-12:
+                move_t, move_kind, move_r = t, 0, r
+            for which in range(2):
+                for bound in range(2):
+                    old = ab[which]
+                    na = r if which == 0 else ab[0]
+                    nb = r if which == 1 else ab[1]
+                    if na == nb:
+                        continue
+                    keep = pat[old]
+                    pat[old] = bound
+                    lo_ab = min(na, nb)
+                    hi_ab = max(na, nb)
+                    t = _pattern_time(lo, hi, pat, lo_ab, hi_ab, s, delta, zg, zdg, target, beta, phi)
+                    pat[old] = keep
+                    if t > move_t + 1e-12:
+                        move_t, move_kind, move_r, move_bound = t, 1 + which, r, bound
+        if move_kind < 0:
+            break
+        if move_kind == 0:
+            pat[move_r] = 1 - pat[move_r]
+        else:
+            which = move_kind - 1
+            pat[ab[which]] = move_bound
+            ab[which] = move_r
+            if ab[0] > ab[1]:
+                ab[0], ab[1] = ab[1], ab[0]
+        cur = _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
+        for i in range(n + 1):
+            best[i] = phi[i]
+    return cur
+
+
+@jit
+def _pattern_of(phi, lo, hi, pat, ab):
+    """Bound pattern closest to a profile: its two most interior rows are the free ones."""
+    n = lo.shape[0] - 1
+    first, second = 1, 2
+    score1, score2 = -1.0, -1.0
+    for r in range(1, n):
+        d = phi[r + 1] - phi[r]
+        width = hi[r] - lo[r]
+        inner = min(d - lo[r], hi[r] - d) / width if width > 0.0 else 0.0
+        pat[r] = 1 if d - lo[r] > hi[r] - d else 0
+        if inner > score1:
+            second, score2 = first, score1
+            first, score1 = r, inner
+        elif inner > score2:
+            second, score2 = r, inner
+    pat[0] = 1
+    ab[0] = min(first, second)
+    ab[1] = max(first, second)
+
+
+@jit
+def refine(rows, nv, st, limits, grid, w_lo, w_hi, omega, t_best, best):
+    r"""Local refinement of a latest step (flat ground or a step up; beta at its lowest).
+
+    Rounds of: hill climbing over the bound pattern of the profile at
+    :math:`\omega_i`, then a golden section over :math:`\omega_i` (within a
+    tenth of the range) with that pattern. Returns ``(t, omega_i, beta)``;
+    ``best`` is updated only when the time improves.
+    """
+    n = grid.shape[1] - 1
+    s = grid[0]
+    delta = grid[1, :n]
+    g = limits.gravity
+    lo = np.empty(n + 1)
+    hi = np.empty(n + 1)
+    phi = np.empty(n + 1)
+    cand = np.empty(n + 1)
+    pat = np.zeros(n, np.int64)
+    ab = np.zeros(2, np.int64)
+    zg = st[4] / g
+    zdg = st[5] / g
+    ok, beta, target = _omega_setup(omega, rows, nv, st, limits, grid, lo, hi)
+    if not ok or n < 3:
+        return t_best, omega, beta
+    _pattern_of(best, lo, hi, pat, ab)
+    best_beta = beta
+    span = 0.1 * (w_hi - w_lo)
+    for _ in range(REFINE_ROUNDS):
+        ok, beta, target = _omega_setup(omega, rows, nv, st, limits, grid, lo, hi)
+        t = _hill_climb(lo, hi, pat, ab, s, delta, zg, zdg, target, beta, phi, cand)
+        if t > t_best:
+            t_best, best_beta = t, beta
+            for i in range(n + 1):
+                best[i] = cand[i]
+        a = max(w_lo, omega - span)
+        b = min(w_hi, omega + span)
+        x1 = b - _INV_PHI * (b - a)
+        x2 = a + _INV_PHI * (b - a)
+        f = np.empty(2)
+        for k, x in enumerate((x1, x2)):
+            ok, beta, target = _omega_setup(x, rows, nv, st, limits, grid, lo, hi)
+            f[k] = (
+                _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi) if ok else -1.0
+            )
+        f1, f2 = f[0], f[1]
+        for _ in range(GOLDEN_ITERATIONS):
+            if f1 >= f2:
+                b, x2, f2 = x2, x1, f1
+                x1 = b - _INV_PHI * (b - a)
+                ok, beta, target = _omega_setup(x1, rows, nv, st, limits, grid, lo, hi)
+                f1 = (
+                    _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
+                    if ok
+                    else -1.0
+                )
+            else:
+                a, x1, f1 = x1, x2, f2
+                x2 = a + _INV_PHI * (b - a)
+                ok, beta, target = _omega_setup(x2, rows, nv, st, limits, grid, lo, hi)
+                f2 = (
+                    _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
+                    if ok
+                    else -1.0
+                )
+        x = 0.5 * (a + b)
+        ok, beta, target = _omega_setup(x, rows, nv, st, limits, grid, lo, hi)
+        if ok:
+            t = _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
+            if t > t_best:
+                t_best, best_beta, omega = t, beta, x
+                for i in range(n + 1):
+                    best[i] = phi[i]
+    return t_best, omega, best_beta
 
 
 @warmup("step time (Appendix B)")
