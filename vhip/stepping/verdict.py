@@ -206,6 +206,29 @@ def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, code
             latest[i, k] = t
 
 
+@jit
+def fixed_alpha_codes(com, comd, verts, nv, pairs, limits, grid, alphas, codes):
+    """Exact zero-step verdicts at fixed switch ratios ``alphas`` (one state, ``pairs[0]``) into ``codes``.
+
+    The union over ``alphas`` approximates the one-step verdict from inside
+    (the tests check the flat-ground verdict against it).
+    """
+    n = grid.shape[1] - 1
+    delta = grid[1, :n]
+    lim = limits[0]
+    pair = pairs[0]
+    st = state_of(com, comd, pair)
+    rows = np.zeros((4, MAX_VERTICES + 2))
+    prepare_rows(verts, nv, pair, rows)
+    lo = np.empty(n + 1)
+    hi = np.empty(n + 1)
+    phi_min = np.empty(n + 1)
+    phi_max = np.empty(n + 1)
+    ws, _ = workspace(n)
+    for k in range(alphas.shape[0]):
+        codes[k], _ = _alpha_merit(rows, nv, st, alphas[k], lim, delta, lo, hi, phi_min, phi_max, ws)
+
+
 @warmup("one-step verdicts")
 def _warmup() -> None:
     from ..problem.capture_problem import ProblemLimits
@@ -226,6 +249,8 @@ def _warmup() -> None:
     latest = np.empty((1, 2))
     for step in (0.0, 0.3):
         batch_codes(coms, comds, verts, 4, pairs, record, grid, step, codes, latest)
+    alphas = np.linspace(0.0, 1.0, 3)
+    fixed_alpha_codes(coms[0], comds[0], verts, 4, pairs, record, grid, alphas, np.empty(3, np.int64))
 
 
 __all__ = [
@@ -235,6 +260,7 @@ __all__ = [
     "SWING_TIME_TOO_LONG",
     "alpha_search",
     "batch_codes",
+    "fixed_alpha_codes",
     "hull_omega_range",
     "one_step_code",
 ]
