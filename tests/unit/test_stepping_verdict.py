@@ -78,7 +78,7 @@ def test_flat_verdict_is_the_union_of_fixed_switch_ratios():
 @pytest.mark.parametrize(("d", "limit"), [(0.30, 1.25), (0.45, 1.87), (0.60, 2.50)])
 def test_notes_immediate_step_limits(d, limit):
     """Scenario B (CoM above the stance foot), no swing-time limit: the notes' exact numbers."""
-    lo, hi = largest(foot(0.0), foot(d), np.round(np.arange(0.5, 3.0, 0.01), 2))
+    _, hi = largest(foot(0.0), foot(d), np.round(np.arange(0.5, 3.0, 0.01), 2))
     assert hi == pytest.approx(limit, abs=1e-9)
 
 
@@ -87,7 +87,9 @@ def test_issue_swing_time_limits(step_time, limit):
     """Issue 13's numbers (B, d = 0.45): largest speed brought to rest with a minimum swing time."""
     stance, target = foot(0.0), foot(0.45)
     assert one_step_capturable(stance, target, [0, 0, 0.8], [limit, 0, 0], min_step_time=step_time, **KW)
-    assert not one_step_capturable(stance, target, [0, 0, 0.8], [limit + 0.01, 0, 0], min_step_time=step_time, **KW)
+    assert not one_step_capturable(
+        stance, target, [0, 0, 0.8], [limit + 0.01, 0, 0], min_step_time=step_time, **KW
+    )
 
 
 def test_scenario_a_range():

@@ -1,0 +1,112 @@
+"""plan_step: foothold choice, step time and its range, takeoff CoP, swing-time limit, statuses, bad input."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import vhip
+from vhip.stepping.plan import StepStatus, plan_step
+
+G = 9.81
+KW = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
+FOOT = (0.12, 0.06)
+
+
+def foot(x: float, y: float = 0.0, z: float = 0.0) -> vhip.Contact:
+    return vhip.Contact([x, y, z], half_sizes=FOOT)
+
+
+def test_plan_found_with_consistent_fields():
+    stance, near, far = foot(0.0), foot(0.3), foot(0.45)
+    plan = plan_step(stance, [near, far], [0, 0, 0.8], [1.0, 0, 0], **KW)
+    assert plan.found and plan.status is StepStatus.OPTIMAL
+    assert plan.contact in (near, far) and plan.index in (0, 1)
+    lo, hi = plan.step_time_range
+    assert lo - 1e-12 <= plan.step_time <= hi + 1e-12
+    assert stance.margin(plan.cop_takeoff) >= -1e-9
+    assert np.allclose(plan.cop_landing, plan.contact.position)
+    assert KW["lambda_min"] - 1e-9 <= plan.lambda_i <= KW["lambda_max"] + 1e-9
+    assert plan.solution.found and plan.cost == pytest.approx(plan.solution.cost)
+    assert plan.solve_time > 0.0 and plan.statuses == ("optimal", "optimal")
+
+
+def test_minimum_step_time_is_respected():
+    stance, target = foot(0.0), foot(0.45)
+    for v in (0.6, 0.8, 0.9, 0.95):
+        plan = plan_step(stance, [target], [0, 0, 0.8], [v, 0, 0], min_step_time=0.3, **KW)
+        assert plan.found, v
+        assert plan.step_time >= 0.3 - 1e-9
+        assert stance.margin(plan.cop_takeoff) >= -1e-9
+
+
+def test_binding_swing_time_gives_a_feasible_plan():
+    plan = plan_step(foot(0.0), [foot(0.45)], [0, 0, 0.8], [0.9, 0, 0], min_step_time=0.3, **KW)
+    assert plan.status is StepStatus.FEASIBLE
+    assert plan.step_time == pytest.approx(0.3, abs=1e-6)
+
+
+def test_too_fast_and_swing_time_statuses():
+    stance = foot(0.0)
+    plan = plan_step(stance, [foot(0.45)], [0, 0, 0.8], [2.5, 0, 0], **KW)
+    assert not plan.found and plan.status is StepStatus.TOO_FAST and "foothold" in plan.message
+    plan = plan_step(stance, [foot(0.45)], [0, 0, 0.8], [1.5, 0, 0], min_step_time=0.3, **KW)
+    assert not plan.found and plan.status is StepStatus.SWING_TIME_TOO_LONG
+    assert 0.0 < plan.step_time_range[1] < 0.3 and "swing time" in plan.message
+
+
+def test_criteria_choose_differently():
+    stance, near, far = foot(0.0), foot(0.3), foot(0.6)
+    com, comd = [0, 0, 0.8], [0.9, 0, 0]
+    nearest = plan_step(stance, [far, near], com, comd, criterion="nearest", **KW)
+    assert nearest.contact is near
+    latest = plan_step(stance, [far, near], com, comd, criterion="latest", **KW)
+    assert latest.step_time_range[1] >= nearest.step_time_range[1] - 1e-12
+
+
+def test_stairs_plan():
+    plan = plan_step(foot(0.0), [foot(0.3, z=0.15)], [0, 0, 0.8], [1.0, 0, 0], **KW)
+    assert plan.found
+    lo, hi = plan.step_time_range
+    assert lo == pytest.approx(hi) and plan.step_time == pytest.approx(lo)
+
+
+def test_trajectory_comes_to_rest_above_the_landing_point():
+    stance, target = foot(0.0), foot(0.45)
+    com, comd = np.array([0, 0, 0.8]), np.array([1.2, 0, 0])
+    plan = plan_step(stance, [target], com, comd, **KW)
+    t_end = float(plan.solution.switch_times[-1]) + plan.step_time + 1.0
+    traj = plan.trajectory(com, comd, np.linspace(0.0, t_end, 50))
+    assert np.allclose(traj["com"][-1], target.position + np.array([0, 0, 0.8]), atol=2e-3)
+    assert traj["support"][0] == 0.0 and traj["support"][-1] == 1.0
+
+
+def test_grid_of_candidates():
+    from vhip.stepping.maps import FootholdGrid
+
+    grid = FootholdGrid(x=np.linspace(0.3, 0.6, 4), y=np.linspace(-0.2, 0.2, 3), half_sizes=FOOT)
+    plan = plan_step(foot(0.0), grid, [0, 0, 0.8], [1.0, 0, 0], **KW)
+    assert plan.found and len(plan.statuses) == 12
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "field"),
+    [
+        ({"candidates": []}, "candidates"),
+        ({"candidates": ["foot"]}, "candidates"),
+        ({"candidates": [foot(0.45), "foot"]}, "candidates[1]"),
+        ({"candidates": "foot"}, "candidates"),
+        ({"candidates": [foot(0.05)]}, "candidates"),
+        ({"min_step_time": -1.0}, "min_step_time"),
+        ({"min_step_time": math.inf}, "min_step_time"),
+        ({"criterion": "best"}, "criterion"),
+    ],
+)
+def test_bad_input(kwargs, field):
+    args = {"stance": foot(0.0), "candidates": [foot(0.45)], "com": [0, 0, 0.8], "comd": [1, 0, 0], **KW}
+    args.update(kwargs)
+    with pytest.raises(vhip.ProblemError) as err:
+        plan_step(**args)
+    assert err.value.field == field

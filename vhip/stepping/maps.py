@@ -1,0 +1,183 @@
+r"""Foothold maps: from which footholds of a grid is the current state one-step capturable?
+
+A :class:`FootholdGrid` is a regular grid of landing contacts of one shape
+and orientation on a plane; :func:`foothold_map` runs the compiled batched
+verdict (:func:`vhip.stepping.verdict.batch_codes`) on every foothold at once.
+The landing polygons only matter for the overlap with the stance foot,
+tested for the whole grid with the Minkowski difference of the two polygons,
+so no :class:`vhip.Contact` is built per cell. ``vhip.viz.step_plots`` draws
+the map.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .. import _validation as check
+from .._jit import ensure_compiled
+from ..exceptions import ProblemError
+from ..model.constants import DEFAULT_GRAVITY
+from ..model.contact import Contact
+from .capturable import setup
+from .model import PAIR_DTYPE, check_stance, horizontal_vertices
+from .verdict import batch_codes
+
+OVERLAP = -100
+"""Code of a grid foothold that overlaps the stance foot (not a step)."""
+
+
+@dataclass(frozen=True)
+class FootholdGrid:
+    """A regular grid of landing contacts (x by y) of one shape and orientation on a plane.
+
+    Attributes:
+        x, y: Grid coordinates of the contact points [m] (1-D, increasing).
+        z: Height of the contact points [m].
+        half_sizes: Half-length and half-width of each foot [m].
+        rpy: Roll, pitch, yaw of each foot [rad] (the plane's tilt).
+    """
+
+    x: ArrayLike
+    y: ArrayLike
+    z: float = 0.0
+    half_sizes: Sequence[float] = (0.12, 0.06)
+    rpy: Sequence[float] = (0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for name in ("x", "y"):
+            values = check.array(name, getattr(self, name), (None,))
+            if values.size == 0:
+                raise ProblemError(name, [], "needs at least one grid coordinate [m]")
+            values.setflags(write=False)
+            object.__setattr__(self, name, values)
+        object.__setattr__(self, "z", check.real("z", self.z, unit="m"))
+        self.template()  # validates half_sizes and rpy
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(len(y), len(x))``: the shape of the map arrays."""
+        return (len(self.y), len(self.x))  # type: ignore[arg-type]
+
+    def template(self, position: ArrayLike = (0.0, 0.0, 0.0)) -> Contact:
+        """The grid's foothold at ``position``."""
+        return Contact.from_rpy(position, self.rpy, half_sizes=self.half_sizes)
+
+    def points(self) -> NDArray[np.float64]:
+        """Contact points (ny * nx x 3), row-major in y then x [m]."""
+        xx, yy = np.meshgrid(self.x, self.y)
+        return np.stack([xx.ravel(), yy.ravel(), np.full(xx.size, self.z)], axis=1)
+
+    def contacts(self) -> list[Contact]:
+        """The footholds as :class:`vhip.Contact` objects (for :func:`vhip.stepping.plan.plan_step`)."""
+        return [self.template(p) for p in self.points()]
+
+
+@dataclass(frozen=True)
+class FootholdMap:
+    """Verdicts over a :class:`FootholdGrid`.
+
+    Attributes:
+        grid: The grid.
+        capturable: Boolean array of :attr:`FootholdGrid.shape`.
+        codes: Verdict codes (-1 capturable, :data:`OVERLAP` for footholds overlapping the stance foot).
+        latest: Latest step time [s] when a minimum swing time was given (else -1).
+        min_step_time: The minimum swing time [s].
+        elapsed: Wall time of the batched verdicts [s].
+    """
+
+    grid: FootholdGrid
+    capturable: NDArray[np.bool_]
+    codes: NDArray[np.int64]
+    latest: NDArray[np.float64]
+    min_step_time: float
+    elapsed: float
+
+    @property
+    def rate(self) -> float:
+        """Footholds decided per second."""
+        return self.codes.size / self.elapsed if self.elapsed > 0.0 else float("inf")
+
+
+def _overlapping(stance: Contact, grid: FootholdGrid, points: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """Whether each grid foothold's polygon overlaps the stance polygon (Minkowski difference test)."""
+    from scipy.spatial import ConvexHull
+
+    s = horizontal_vertices(stance)
+    f = horizontal_vertices(grid.template())
+    diff = (s[:, None, :] - f[None, :, :]).reshape(-1, 2)
+    hull = ConvexHull(diff)
+    A = hull.equations[:, :2]
+    b = -hull.equations[:, 2]
+    return np.all(points[:, :2] @ A.T < b[None, :] - 1e-9, axis=1)
+
+
+def foothold_map(
+    stance: Contact,
+    grid: FootholdGrid,
+    com: ArrayLike,
+    comd: ArrayLike,
+    *,
+    target_height: float,
+    lambda_min: float,
+    lambda_max: float,
+    min_step_time: float = 0.0,
+    nb_steps: int = 10,
+    gravity: float = DEFAULT_GRAVITY,
+) -> FootholdMap:
+    """One-step capturability of a state from every foothold of ``grid`` (batched compiled verdicts).
+
+    Raises:
+        ProblemError: Bad parameters or grid (naming the field).
+        StateError: A CoM state that is not two finite 3-vectors.
+    """
+    check_stance(stance)
+    if not isinstance(grid, FootholdGrid):
+        raise ProblemError("grid", grid, "must be a vhip.stepping.maps.FootholdGrid")
+    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
+    c = check.vector3("com", com)[None, :]
+    v = check.vector3("comd", comd)[None, :]
+    points = grid.points()
+    overlap = _overlapping(stance, grid, points)
+    pairs = np.zeros(len(points), PAIR_DTYPE)
+    pairs["landing"] = points
+    pairs["stance_point"] = stance.position
+    pairs["stance_normal"] = stance.normal
+    # Eq. (7) for every landing point at once (vhip.model.frame.height_above_surface, vectorised)
+    pairs["height_change"] = (points - stance.position) @ stance.normal / stance.normal[2]
+    pairs.setflags(write=False)
+    ensure_compiled()
+    verts = horizontal_vertices(stance)
+    codes = np.empty((1, len(points)), np.int64)
+    latest = np.empty((1, len(points)))
+    start = time.perf_counter()
+    batch_codes(
+        c,
+        v,
+        verts,
+        len(verts),
+        pairs,
+        data.limits.record,
+        data.limits.grid,
+        data.min_step_time,
+        codes,
+        latest,
+    )
+    elapsed = time.perf_counter() - start
+    codes = codes.reshape(grid.shape)
+    codes[overlap.reshape(grid.shape)] = OVERLAP
+    return FootholdMap(
+        grid=grid,
+        capturable=codes == -1,
+        codes=codes,
+        latest=latest.reshape(grid.shape),
+        min_step_time=data.min_step_time,
+        elapsed=elapsed,
+    )
+
+
+__all__ = ["OVERLAP", "FootholdGrid", "FootholdMap", "foothold_map"]
