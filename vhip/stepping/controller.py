@@ -3,10 +3,11 @@ r"""Balance in place while possible, otherwise take a step: :class:`StepStabiliz
 Each control cycle (period ``dt``):
 
 1. **Balance** phase: the existing :class:`vhip.control.Stabilizer3D` on the
-   current stance contact. When its capture problem has no solution, a step
-   is planned (:func:`vhip.stepping.plan.plan_step` over the candidate
-   footholds, minimum swing time ``min_step_time``); the chosen foothold is
-   committed and the **swing** phase starts (lift-off now).
+   current stance contact. When its capture problem has no solution (now, or
+   one cycle ahead under its controls: ``lookahead``), a step is planned
+   (:func:`vhip.stepping.plan.plan_step` over the candidate footholds, minimum
+   swing time ``min_step_time``); the chosen foothold is committed and the
+   **swing** phase starts (lift-off now).
 2. **Swing** phase: the one-step plan to the committed foothold is
    recomputed every cycle from the measured state, with the swing time left
    (``min_step_time`` minus the time since lift-off) as its minimum step
@@ -35,6 +36,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+import numpy as np
 from numpy.typing import ArrayLike
 
 from .. import _validation as check
@@ -45,6 +47,7 @@ from ..control.stabilizer3d import Stabilizer3D
 from ..exceptions import NoSolutionFound, ProblemError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
+from ..model.pendulum import integrate_unchecked
 from .capturable import landing_pairs, setup
 from .model import OVERLAP_TOLERANCE, check_stance, horizontal_vertices, polygons_overlap
 from .plan import CRITERIA, StepPlan, candidate_contacts, plan_pairs
@@ -88,6 +91,10 @@ class StepStabilizer(Controller):
         cop_gain: CoP gain of the in-place stabilizers (see :class:`vhip.control.Stabilizer3D`).
         rest_tolerance: Rest tolerance of the in-place stabilizers [m] and [m/s].
         mass: Mass [kg] for contact forces.
+        lookahead: In the balance phase, also solve the in-place problem of the state one cycle
+            ahead; when it has no solution, step now if a step is possible (the in-place
+            stabilizer can lose its plan after a feasible first cycle near its limits, and a
+            step may be too late by then).
 
     Raises:
         ProblemError: A bad parameter (naming it): candidates that are not
@@ -111,12 +118,14 @@ class StepStabilizer(Controller):
         cop_gain: float | str = "adaptive",
         rest_tolerance: float = DEFAULT_REST_TOLERANCE,
         mass: float | None = None,
+        lookahead: bool = True,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
         self.dt = check.positive("dt", dt, unit="s")
         self.criterion = check.choice("criterion", criterion, CRITERIA)
         self.sequence = check.boolean("sequence", sequence)
+        self.lookahead = check.boolean("lookahead", lookahead)
         self.candidates = tuple(candidate_contacts(candidates))
         if not self.candidates:
             raise ProblemError("candidates", [], "needs at least one candidate foothold")
@@ -208,9 +217,19 @@ class StepStabilizer(Controller):
             in_place = None
             if not walking:
                 try:
-                    return self._stabilizer(self.stance).compute(c, v)
+                    controls = self._stabilizer(self.stance).compute(c, v)
                 except NoSolutionFound as exc:
                     in_place = exc
+                else:
+                    if controls.at_rest or not self.lookahead or self._in_place_next(c, v, controls):
+                        return controls
+                    footholds = self._footholds()
+                    plan = self._plan(footholds, c, v, self.min_step_time) if footholds else None
+                    if plan is None or not plan.found:
+                        return controls  # nothing better: balance in place and see
+                    self.target = plan.contact
+                    self.swing_time = 0.0
+                    return self._swing(c, v, plan)
             footholds = self._footholds()
             if not footholds:
                 if in_place is not None:
@@ -229,6 +248,17 @@ class StepStabilizer(Controller):
             raise NoStepFound(None, plan)
         self.target = plan.contact
         return self._swing(c, v, plan)
+
+    def _in_place_next(self, com: Any, comd: Any, controls: Controls) -> bool:
+        """Whether the in-place stabilizer still has a plan one cycle later, under these controls."""
+        c1, v1 = integrate_unchecked(
+            com, comd, np.asarray(controls.cop), controls.lambda_i, self.dt, self.gravity
+        )
+        try:
+            self._stabilizer(self.stance).compute(c1, v1)
+        except NoSolutionFound:
+            return False
+        return True
 
     def _plan(self, footholds: list[Contact], com: Any, comd: Any, min_step_time: float) -> StepPlan:
         data = self._data._replace(min_step_time=min_step_time)

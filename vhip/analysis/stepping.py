@@ -1,0 +1,254 @@
+r"""Stepping studies: speed limits of the stepping notes, verdict-versus-closed-loop sweeps, LIPM stepping.
+
+Scenarios of ``shared/stepping/NOTES.md`` (lambda in [0.1 g, 2 g], z_f = 0.8 m,
+N = 10, feet 0.12 x 0.06 m half-sizes, dt = 0.03 s, exact integration; the CoM
+starts at (0, 0, 0.8) m moving along +x):
+
+* ``"B"``: the stance foot under the CoM, the foothold ``d`` ahead of it;
+* ``"A"``: the stance foot 0.35 m ahead of the CoM, the foothold ``d`` ahead of the stance foot.
+
+``python -m vhip.analysis.stepping`` (or ``vhip step --study``) prints the
+tables of STEPPING_STATUS.md.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .._progress import progress
+from ..model.contact import Contact
+from ..simulation.simulate import simulate
+from ..stepping.capturable import one_step_codes
+from ..stepping.controller import StepStabilizer
+
+G = 9.81
+LIMITS = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
+FOOT = (0.12, 0.06)
+STANCE_X = {"B": 0.0, "A": 0.35}
+STEP_TIMES = (0.0, 0.2, 0.3, 0.4)
+DISTANCES = (0.30, 0.45, 0.60)
+DT = 0.03
+
+#: The notes' table (one step, largest speed brought to rest [m/s]; A: the upper end of the range).
+NOTES = {
+    ("B", 0.30): (1.25, 0.81, 0.71, 0.67),
+    ("B", 0.45): (1.87, 1.13, 0.96, 0.85),
+    ("B", 0.60): (2.50, 1.45, 1.20, 1.04),
+    ("A", 0.30): (2.71, 2.23, 2.11, 2.06),
+    ("A", 0.45): (3.34, 2.48, 2.27, 2.21),
+    ("A", 0.60): (3.96, 2.74, 2.48, 2.36),
+}
+
+
+def scenario(name: str, distance: float, rise: float = 0.0) -> tuple[Contact, Contact, np.ndarray]:
+    """Stance contact, landing contact and initial CoM of a scenario (module docstring)."""
+    x = STANCE_X[name]
+    stance = Contact([x, 0.0, 0.0], half_sizes=FOOT)
+    target = Contact([x + distance, 0.0, rise], half_sizes=FOOT)
+    return stance, target, np.array([0.0, 0.0, 0.8])
+
+
+def speeds(low: float, high: float, step: float = 0.01) -> np.ndarray:
+    """Speeds [m/s] on a grid of ``step``."""
+    return np.round(np.arange(low, high + 0.5 * step, step), 6)
+
+
+def verdicts(
+    name: str, distance: float, min_step_time: float, grid: np.ndarray, rise: float = 0.0
+) -> np.ndarray:
+    """Exact one-step verdicts (first cycle) for each speed of ``grid``."""
+    stance, target, com = scenario(name, distance, rise)
+    coms = np.tile(com, (len(grid), 1))
+    comds = np.zeros((len(grid), 3))
+    comds[:, 0] = grid
+    codes, _ = one_step_codes(stance, [target], coms, comds, min_step_time=min_step_time, **LIMITS)
+    return codes[:, 0] == -1
+
+
+def verdict_range(
+    name: str, distance: float, min_step_time: float, grid: np.ndarray | None = None, rise: float = 0.0
+) -> tuple[float, float] | None:
+    """Smallest and largest capturable speeds of the grid (first-cycle verdict)."""
+    grid = speeds(0.01, 4.5) if grid is None else grid
+    ok = grid[verdicts(name, distance, min_step_time, grid, rise)]
+    return (float(ok.min()), float(ok.max())) if len(ok) else None
+
+
+def run(
+    name: str, distance: float, min_step_time: float, speed: float, rise: float = 0.0, duration: float = 6.0
+) -> Any:
+    """Closed loop of :class:`vhip.stepping.StepStabilizer` (the one foothold of the scenario)."""
+    stance, target, com = scenario(name, distance, rise)
+    controller = StepStabilizer(stance, [target], min_step_time=min_step_time, dt=DT, **LIMITS)
+    return simulate(controller, com, [speed, 0.0, 0.0], dt=DT, duration=duration, stop_at_rest=True)
+
+
+def came_to_rest(result: Any) -> bool:
+    """Whether a run ended at rest (on any contact)."""
+    return bool(result.came_to_rest and result.failure is None)
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """Verdict versus closed loop over a speed grid."""
+
+    name: str
+    distance: float
+    min_step_time: float
+    grid: np.ndarray
+    verdict: np.ndarray
+    rested: np.ndarray
+    cop_margin: float
+    lambda_range: tuple[float, float]
+
+    @property
+    def mismatches(self) -> np.ndarray:
+        """Speeds where the closed loop and the first-cycle verdict disagree."""
+        return self.grid[self.verdict != self.rested]
+
+    @property
+    def closed_loop_limit(self) -> float | None:
+        """Largest speed brought to rest."""
+        return float(self.grid[self.rested].max()) if self.rested.any() else None
+
+    @property
+    def verdict_limit(self) -> float | None:
+        """Largest speed of the first-cycle verdict."""
+        return float(self.grid[self.verdict].max()) if self.verdict.any() else None
+
+
+def sweep(
+    name: str, distance: float, min_step_time: float, grid: np.ndarray, rise: float = 0.0, show: bool = False
+) -> Sweep:
+    """Closed loops at every speed of ``grid`` and the first-cycle verdicts."""
+    verdict = verdicts(name, distance, min_step_time, grid, rise)
+    rested = np.zeros(len(grid), bool)
+    margin = math.inf
+    lam_lo, lam_hi = math.inf, -math.inf
+    for k in progress(range(len(grid)), desc=f"{name} d={distance} T={min_step_time}", enabled=show):
+        result = run(name, distance, min_step_time, float(grid[k]), rise)
+        rested[k] = came_to_rest(result)
+        if rested[k]:
+            margin = min(margin, float(result.cop_margin))
+            lo, hi = result.lambda_range
+            lam_lo, lam_hi = min(lam_lo, lo), max(lam_hi, hi)
+    return Sweep(name, distance, min_step_time, grid, verdict, rested, margin, (lam_lo, lam_hi))
+
+
+def closed_loop_limit(
+    name: str, distance: float, min_step_time: float, around: float, rise: float = 0.0
+) -> float:
+    """Largest speed [m/s] on the 0.01 grid brought to rest, searched down from ``around`` + 0.02."""
+    v = round(around + 0.02, 2)
+    while v > 0.0:
+        if came_to_rest(run(name, distance, min_step_time, v, rise)):
+            return v
+        v = round(v - 0.01, 2)
+    return 0.0
+
+
+def lipm_limit(name: str, distance: float, min_step_time: float, half_length: float = FOOT[0]) -> float:
+    r"""Largest speed of constant-height LIPM one-step capture (point-foot landing, :math:`\omega^2 = g/z_f`).
+
+    The DCM :math:`\xi = x + \dot{x}/\omega` moves away from a constant CoP
+    :math:`r_i` as :math:`e^{\omega t}`; it must reach :math:`r_f` at a step time
+    :math:`\geq T`: :math:`\dot{x}_{\max} = \omega\, [r_i + (r_f - r_i)
+    e^{-\omega T}]` with :math:`r_i` the front of the stance foot.
+    """
+    omega = math.sqrt(G / LIMITS["target_height"])
+    x = STANCE_X[name]
+    r_i = x + half_length
+    r_f = x + distance
+    return omega * (r_i + (r_f - r_i) * math.exp(-omega * min_step_time))
+
+
+def table(
+    step_times: Iterable[float] = STEP_TIMES, closed_loop: bool = True, show: bool = False
+) -> list[dict]:
+    """The notes' table: first-cycle verdict, closed loop and LIPM limits per scenario, distance and T."""
+    rows = []
+    cases = [(name, d) for name in ("B", "A") for d in DISTANCES]
+    for name, d in progress(cases, desc="stepping limits", enabled=show):
+        for k, T in enumerate(step_times):
+            rng = verdict_range(name, d, T)
+            row = {
+                "scenario": name,
+                "distance": d,
+                "min_step_time": T,
+                "verdict": rng,
+                "notes": NOTES[(name, d)][k] if T in STEP_TIMES else None,
+                "lipm": round(lipm_limit(name, d, T), 2),
+            }
+            if closed_loop and rng is not None:
+                row["closed_loop"] = closed_loop_limit(name, d, T, rng[1])
+            rows.append(row)
+    return rows
+
+
+def format_table(rows: list[dict]) -> str:
+    """Markdown table of :func:`table`."""
+    lines = [
+        "| scenario | d [m] | T [s] | verdict range [m/s] | closed loop max | notes | LIPM |",
+        "| --- | --- | --- | --- | --- | --- | --- |",
+    ]
+    for r in rows:
+        rng = r["verdict"]
+        shown = "none" if rng is None else f"{rng[0]:.2f}-{rng[1]:.2f}"
+        loop = r.get("closed_loop")
+        lines.append(
+            f"| {r['scenario']} | {r['distance']:.2f} | {r['min_step_time']:.1f} | {shown} | "
+            f"{'' if loop is None else f'{loop:.2f}'} | {r['notes']} | {r['lipm']:.2f} |"
+        )
+    return "\n".join(lines)
+
+
+def timed(function: Callable[[], Any], repeat: int = 200) -> float:
+    """Median wall time [s] of ``function`` over ``repeat`` calls (after one warm-up call)."""
+    function()
+    samples = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        function()
+        samples.append(time.perf_counter() - start)
+    return float(np.median(samples))
+
+
+def main() -> None:  # pragma: no cover - a study, run by hand
+    rows = table(show=True)
+    print(format_table(rows))
+    for name, d, T in (("B", 0.45, 0.0), ("A", 0.30, 0.0), ("B", 0.45, 0.3)):
+        lo, hi = (0.3, 2.0) if name == "B" else (0.5, 2.9)
+        result = sweep(name, d, T, speeds(lo, hi), show=True)
+        print(
+            f"sweep {name} d={d} T={T}: {len(result.grid)} runs, mismatches {result.mismatches.tolist()}, "
+            f"closed loop {result.closed_loop_limit}, verdict {result.verdict_limit}, "
+            f"min CoP margin {result.cop_margin:.2e} m, lambda {result.lambda_range}"
+        )
+
+
+if __name__ == "__main__":  # pragma: no cover
+    main()
+
+
+__all__ = [
+    "LIMITS",
+    "NOTES",
+    "Sweep",
+    "closed_loop_limit",
+    "format_table",
+    "lipm_limit",
+    "run",
+    "scenario",
+    "speeds",
+    "sweep",
+    "table",
+    "timed",
+    "verdict_range",
+    "verdicts",
+]
