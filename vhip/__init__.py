@@ -55,6 +55,10 @@ _EXPORTS: dict[str, str] = {
     "SimulationResult": "vhip.simulation.result",
     "simulate": "vhip.simulation.simulate",
     "is_capturable": "vhip.analysis.capturability",
+    "one_step_capturable": "vhip.stepping.capturable",
+    "plan_step": "vhip.stepping.plan",
+    "StepPlan": "vhip.stepping.plan",
+    "StepStabilizer": "vhip.stepping.controller",
 }
 
 __all__ = sorted([*_EXPORTS, "precompile", "__version__"])

@@ -10,8 +10,9 @@ Each control cycle (period ``dt``):
    **swing** phase starts (lift-off now).
 2. **Swing** phase: the one-step plan to the committed foothold is
    recomputed every cycle from the measured state, with the swing time left
-   (``min_step_time`` minus the time since lift-off) as its minimum step
-   time; its takeoff CoP (on the stance foot) and stiffness are applied.
+   (``min_step_time`` minus the time since lift-off, rounded up to whole
+   cycles since the support can only switch at a cycle boundary) as its
+   minimum step time; its takeoff CoP (on the stance foot) and stiffness are applied.
    Should the committed foothold stop working, every candidate is tried
    again (the swing foot is redirected).
 3. **Touchdown** when the planned step time is below half a cycle: the
@@ -33,6 +34,7 @@ thread-safe; :meth:`StepStabilizer.reset` returns it to the initial stance.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -224,7 +226,7 @@ class StepStabilizer(Controller):
                     if controls.at_rest or not self.lookahead or self._in_place_next(c, v, controls):
                         return controls
                     footholds = self._footholds()
-                    plan = self._plan(footholds, c, v, self.min_step_time) if footholds else None
+                    plan = self._plan(footholds, c, v, self._remaining()) if footholds else None
                     if plan is None or not plan.found:
                         return controls  # nothing better: balance in place and see
                     self.target = plan.contact
@@ -234,20 +236,26 @@ class StepStabilizer(Controller):
             if not footholds:
                 if in_place is not None:
                     raise in_place
-            plan = self._plan(footholds, c, v, self.min_step_time)
+            plan = self._plan(footholds, c, v, self._remaining())
             if not plan.found:
                 raise NoStepFound(in_place, plan)
             self.target = plan.contact
             self.swing_time = 0.0
             return self._swing(c, v, plan)
-        remaining = max(self.min_step_time - self.swing_time, 0.0)
-        plan = self._plan([self.target], c, v, remaining)
+        plan = self._plan([self.target], c, v, self._remaining())
         if not plan.found and not self.sequence:
-            plan = self._plan(self._footholds(), c, v, remaining)
+            plan = self._plan(self._footholds(), c, v, self._remaining())
         if not plan.found:
             raise NoStepFound(None, plan)
         self.target = plan.contact
         return self._swing(c, v, plan)
+
+    def _remaining(self) -> float:
+        """Swing time left [s], rounded up to whole cycles: the CoP can only switch at a cycle boundary."""
+        left = self.min_step_time - self.swing_time
+        if left <= 1e-9:
+            return 0.0
+        return math.ceil(left / self.dt - 1e-9) * self.dt
 
     def _in_place_next(self, com: Any, comd: Any, controls: Controls) -> bool:
         """Whether the in-place stabilizer still has a plan one cycle later, under these controls."""

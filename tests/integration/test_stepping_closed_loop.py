@@ -1,0 +1,93 @@
+"""StepStabilizer in closed loop: rest exactly when the verdict says so, the swing-time limits, support
+switches, CoP on the foot in contact and stiffness in bounds, walking a contact sequence."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import vhip
+from vhip.analysis import stepping as study
+
+pytestmark = pytest.mark.integration
+
+G = 9.81
+KW = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
+
+
+def check_controls(result):
+    """Every control keeps the CoP on the contact it names and lambda in bounds."""
+    for k, cop in enumerate(result.cop):
+        contact = result.contacts[result.contact_index[k]]
+        assert contact.margin(cop) >= -1e-9
+    assert np.all(result.lambda_i >= KW["lambda_min"] * (1 - 1e-12))
+    assert np.all(result.lambda_i <= KW["lambda_max"] * (1 + 1e-12))
+
+
+@pytest.mark.parametrize(("name", "low", "high"), [("B", 0.40, 1.95), ("A", 0.60, 2.80)])
+def test_sweep_rest_exactly_when_the_verdict_says_so(name, low, high):
+    """The notes' two scenarios at 0.01 m/s, d = 0.30 (A) / 0.45 (B), no swing-time limit: 0 mismatches."""
+    distance = 0.45 if name == "B" else 0.30
+    result = study.sweep(name, distance, 0.0, study.speeds(low, high))
+    assert result.mismatches.size == 0, result.mismatches
+    assert result.verdict.any() and not result.verdict.all()
+    assert result.cop_margin >= -1e-9
+
+
+@pytest.mark.parametrize("step_time", [0.2, 0.3, 0.4])
+def test_swing_time_limit_in_closed_loop(step_time):
+    """B, d = 0.45: within 0.02 m/s of the first-cycle limit, the touchdown not before the swing time.
+
+    The support switches at a cycle boundary, so the swing lasts at least ceil(T / dt) dt (0.21 s for 0.2 s):
+    the first-cycle verdict of that swing time is the comparison.
+    """
+    effective = np.ceil(step_time / study.DT - 1e-9) * study.DT
+    first_cycle = study.verdict_range("B", 0.45, effective, study.speeds(0.5, 1.5))[1]
+    limit = study.closed_loop_limit("B", 0.45, step_time, first_cycle)
+    assert first_cycle - 0.02 <= limit <= first_cycle
+    result = study.run("B", 0.45, step_time, limit)
+    assert study.came_to_rest(result)
+    touchdown = result.t[np.argmax(result.contact_index > 0)]
+    assert touchdown >= step_time - 1e-9
+    check_controls(result)
+
+
+def test_in_place_when_possible_then_step():
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.45, 0, 0], half_sizes=(0.12, 0.06))
+    controller = vhip.StepStabilizer(stance, [target], min_step_time=0.2, **KW)
+    slow = vhip.simulate(controller, [0, 0, 0.8], [0.3, 0, 0], duration=4.0)
+    assert slow.came_to_rest and set(slow.contact_index) == {0}
+    controller.reset()
+    fast = vhip.simulate(controller, [0, 0, 0.8], [1.0, 0, 0], duration=4.0)
+    assert fast.came_to_rest and fast.contact_index[-1] == 1 and controller.steps == 1
+    check_controls(fast)
+
+
+def test_push_then_step_to_the_best_candidate():
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    candidates = [
+        vhip.Contact([x, y, 0], half_sizes=(0.12, 0.06)) for x in (0.3, 0.45) for y in (-0.15, 0.15)
+    ]
+    controller = vhip.StepStabilizer(stance, candidates, min_step_time=0.2, **KW)
+    result = vhip.simulate(controller, [0, 0, 0.8], [0, 0, 0], duration=5.0, pushes=[(0.5, [1.0, 0.3, 0])])
+    assert result.came_to_rest and result.failure is None
+    assert result.final_contact in candidates and result.final_contact.position[1] > 0
+    check_controls(result)
+
+
+def test_walk_a_contact_sequence():
+    feet = [vhip.Contact([0.3 * k, 0.1 * (-1) ** k, 0], half_sizes=(0.12, 0.06)) for k in range(5)]
+    controller = vhip.StepStabilizer(feet[0], feet[1:], sequence=True, min_step_time=0.3, **KW)
+    result = vhip.simulate(controller, [0, 0.1, 0.8], [0, 0, 0], duration=8.0)
+    assert result.failure is None and result.came_to_rest
+    assert controller.steps == 4 and result.final_contact is feet[-1]
+    check_controls(result)
+
+
+def test_no_step_found_is_a_failure_not_a_crash():
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.3, 0, 0], half_sizes=(0.12, 0.06))
+    controller = vhip.StepStabilizer(stance, [target], **KW)
+    result = vhip.simulate(controller, [0, 0, 0.8], [3.0, 0, 0], duration=1.0)
+    assert result.failure is not None and "too_fast" in result.failure
