@@ -194,6 +194,41 @@ def _family_root(lo, hi, a, b, family, s, delta, zg, zdg, target, phi):
 
 
 @jit
+def _bottom_profile(lo, hi, a, stiff, u, phi):
+    """Rows 1..a: the lowest ``u`` (fractional) at their lower bounds, the others at their upper bounds,
+    capped by the stiff profile ``stiff`` (which ends at phi_{a+1}); ``phi`` above a + 1 is ``stiff``."""
+    n = lo.shape[0] - 1
+    for i in range(n + 1):
+        phi[i] = stiff[i]
+    acc = stiff[1]
+    for r in range(1, a + 1):
+        w = min(max(u - (r - 1), 0.0), 1.0)  # share of row r at its lower bound
+        acc += w * lo[r] + (1.0 - w) * hi[r]
+        phi[r + 1] = min(acc, stiff[r + 1])
+        acc = phi[r + 1]
+
+
+@jit
+def _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi):
+    """Soften the stiff profile from its lowest segments up until h = ``target`` (bisection on the share)."""
+    _bottom_profile(lo, hi, a, stiff, 0.0, phi)
+    if _residual(phi, delta, zg, zdg, target) >= 0.0:
+        return
+    u_lo, u_hi = 0.0, float(a)
+    _bottom_profile(lo, hi, a, stiff, u_hi, phi)
+    if _residual(phi, delta, zg, zdg, target) < 0.0:
+        return
+    for _ in range(60):
+        u = 0.5 * (u_lo + u_hi)
+        _bottom_profile(lo, hi, a, stiff, u, phi)
+        if _residual(phi, delta, zg, zdg, target) < 0.0:
+            u_lo = u
+        else:
+            u_hi = u
+    _bottom_profile(lo, hi, a, stiff, u_hi, phi)
+
+
+@jit
 def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff):
     r"""Latest step time at a fixed :math:`\omega_i` (rows ``lo``/``hi`` with row N fixed) and :math:`\beta`.
 
@@ -272,6 +307,13 @@ def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff):
                 continue
             for i in range(total):
                 stiff[i] = phi[i]
+            # soften the lowest segments first: they do not change the step time when the switch is above
+            _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi)
+            t, _ = switch_time(phi, s, beta)
+            if t > best_t:
+                best_t = t
+                for i in range(total):
+                    best[i] = phi[i]
             root_between(soft, stiff, delta, zg, zdg, target, phi)
             t, _ = switch_time(phi, s, beta)
             if t > best_t:
@@ -481,6 +523,26 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best):
                     best[i] = cand[i]
     if st[6] >= 0.0:
         best_t, best_w, best_b = refine(rows, nv, st, limits, grid, w_lo, w_hi, best_w, best_t, best)
+        # and from the other local maxima of the scan (the pattern that wins changes with omega_i)
+        tmp = np.empty(n + 1)
+        for _ in range(EXTRA_STARTS):
+            k_next = -1
+            for k in range(SCAN_POINTS):
+                if ts[k] < 0.0 or k == k_best:
+                    continue
+                left = ts[k - 1] if k > 0 else -1.0
+                right = ts[k + 1] if k + 1 < SCAN_POINTS else -1.0
+                if ts[k] >= left and ts[k] >= right and (k_next < 0 or ts[k] > ts[k_next]):
+                    k_next = k
+            if k_next < 0:
+                break
+            t_k, _ = latest_at_omega(ws[k_next], rows, nv, st, limits, grid, lo, hi, work, tmp)
+            ts[k_next] = -1.0
+            t_r, w_r, b_r = refine(rows, nv, st, limits, grid, w_lo, w_hi, ws[k_next], t_k, tmp)
+            if t_r > best_t:
+                best_t, best_w, best_b = t_r, w_r, b_r
+                for i in range(n + 1):
+                    best[i] = tmp[i]
     return best_t, best_w, best_b
 
 
@@ -491,6 +553,9 @@ REFINE_ROUNDS = 2
 
 REFINE_MOVES = 40
 """Largest number of accepted moves of one hill climb."""
+
+EXTRA_STARTS = 3
+"""Further local maxima of the omega_i scan refined besides the best one."""
 
 
 @jit

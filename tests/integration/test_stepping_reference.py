@@ -1,0 +1,53 @@
+"""Agreement with the multi-start IPOPT reference of the one-step problem (vhip.stepping.reference)."""
+
+from __future__ import annotations
+
+import pytest
+
+import vhip
+from vhip.stepping.capturable import one_step_codes
+from vhip.stepping.plan import plan_step
+
+pytest.importorskip("casadi")
+from vhip.stepping.reference import solve_reference  # noqa: E402
+
+pytestmark = pytest.mark.integration
+
+G = 9.81
+KW = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
+
+
+def foot(x, z=0.0):
+    return vhip.Contact([x, 0.0, z], half_sizes=(0.12, 0.06))
+
+
+LATEST = [
+    ("B d=0.45", foot(0.0), foot(0.45), [0, 0, 0.8], [0.9, 0, 0]),
+    ("B d=0.30", foot(0.0), foot(0.30), [0, 0, 0.8], [0.8, 0, 0]),
+    ("A d=0.45", foot(0.35), foot(0.80), [0, 0, 0.8], [2.4, 0, 0]),
+    ("B up 0.15", foot(0.0), foot(0.30, 0.15), [0, 0, 0.8], [0.8, 0, 0]),
+]
+
+
+@pytest.mark.parametrize(("label", "stance", "target", "com", "comd"), LATEST, ids=[c[0] for c in LATEST])
+def test_latest_step_time_within_one_percent(label, stance, target, com, comd):
+    _, latest = one_step_codes(stance, [target], com, comd, min_step_time=1e-3, **KW)
+    ref = solve_reference(stance, target, com, comd, objective="latest", starts=3, **KW)
+    assert ref.found
+    assert latest[0, 0] >= 0.99 * ref.value, (latest[0, 0], ref.value)
+
+
+COST = [
+    ("flat, falling", foot(0.0), foot(0.45), [0.0, 0, 0.9], [1.2, 0.1, -0.4]),
+    ("flat, low", foot(0.0), foot(0.40), [0.02, 0, 0.7], [1.4, 0, 0.3]),
+    ("step up", foot(0.0), foot(0.30, 0.15), [0, 0, 0.85], [1.0, 0, -0.3]),
+]
+
+
+@pytest.mark.parametrize(("label", "stance", "target", "com", "comd"), COST, ids=[c[0] for c in COST])
+def test_cost_matches_ipopt(label, stance, target, com, comd):
+    plan = plan_step(stance, [target], com, comd, **KW)
+    ref = solve_reference(stance, target, com, comd, objective="cost", starts=8, **KW)
+    assert plan.found and ref.found
+    assert plan.cost > 1.0  # a problem whose optimum is not the LIPM profile
+    assert plan.cost == pytest.approx(ref.value, rel=1e-6)
