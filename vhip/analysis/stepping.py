@@ -24,6 +24,7 @@ import numpy as np
 from .._progress import progress
 from ..model.contact import Contact
 from ..simulation.simulate import simulate
+from ..stepping import staircases
 from ..stepping.capturable import one_step_codes
 from ..stepping.controller import StepStabilizer
 
@@ -219,6 +220,42 @@ def timed(function: Callable[[], Any], repeat: int = 200) -> float:
     return float(np.median(samples))
 
 
+def walk_staircase(
+    name: str, min_step_time: float = 0.3, dt: float = 0.03, duration: float | None = None
+) -> dict[str, Any]:
+    """Walk a staircase at the pendulum level; returns the row of the staircase table.
+
+    Keys: ``staircase``, ``contacts``, ``min_step_time`` [s], ``success`` (every
+    contact reached and at rest on the last), ``steps``, ``plan_median_us`` and
+    ``plan_p99_us`` (planning time per cycle, all candidates), ``cop_margin``
+    [m] (smallest distance of the CoP to the edges of the foot in contact),
+    ``lambda_min`` / ``lambda_max`` [s^-2] applied, ``failure``, ``result``.
+    """
+    stairs = staircases.contacts(name)
+    controller = StepStabilizer(
+        stairs[0], stairs[1:], min_step_time=min_step_time, dt=dt, sequence=True, **LIMITS
+    )
+    com, comd = staircases.start_state(stairs)
+    duration = duration if duration is not None else 1.0 * len(stairs) + 3.0
+    result = simulate(controller, com, comd, dt=dt, duration=duration)  # starts at rest: no stop_at_rest
+    times = np.array(controller.plan_times) * 1e6
+    lam = result.lambda_range
+    return {
+        "staircase": name,
+        "contacts": len(stairs),
+        "min_step_time": min_step_time,
+        "success": bool(result.came_to_rest and result.final_contact is stairs[-1]),
+        "steps": controller.steps,
+        "plan_median_us": float(np.median(times)) if len(times) else None,
+        "plan_p99_us": float(np.percentile(times, 99)) if len(times) else None,
+        "cop_margin": result.cop_margin,
+        "lambda_min": lam[0] if lam else None,
+        "lambda_max": lam[1] if lam else None,
+        "failure": result.failure,
+        "result": result,
+    }
+
+
 def main() -> None:  # pragma: no cover - a study, run by hand
     rows = table(show=True)
     print(format_table(rows))
@@ -230,6 +267,10 @@ def main() -> None:  # pragma: no cover - a study, run by hand
             f"closed loop {result.closed_loop_limit}, verdict {result.verdict_limit}, "
             f"min CoP margin {result.cop_margin:.2e} m, lambda {result.lambda_range}"
         )
+    for name in staircases.NAMES:
+        for T in (0.0, 0.3):
+            row = walk_staircase(name, T)
+            print({k: v for k, v in row.items() if k != "result"})
 
 
 if __name__ == "__main__":  # pragma: no cover
@@ -251,4 +292,5 @@ __all__ = [
     "timed",
     "verdict_range",
     "verdicts",
+    "walk_staircase",
 ]

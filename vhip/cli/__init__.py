@@ -23,6 +23,10 @@ COMMANDS: dict[str, tuple[ModuleType, str]] = {
     "bench": (bench, "solver benchmark on the paper's Section V protocol"),
     "humanoid": (humanoid, "JVRC-1 push recovery: whole-body IK or MuJoCo physics (extra 'humanoid')"),
     "precompile": (precompile, "compile the kernels now (for instance at container build time)"),
+    "step": (
+        __import__("vhip.cli.step", fromlist=["run"]),
+        "take a step when balance in place is impossible",
+    ),
 }
 
 

@@ -170,6 +170,7 @@ class StepStabilizer(Controller):
         self.swing_time = 0.0
         self.steps = 0
         self.last_plan: StepPlan | None = None
+        self.plan_times: list[float] = []  # wall time [s] of every step plan (all candidates)
         self._next = 0  # index of the next contact of a sequence
         self._landed = False
 
@@ -275,6 +276,7 @@ class StepStabilizer(Controller):
             self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True
         )
         self.last_plan = plan
+        self.plan_times.append(plan.solve_time)
         return plan
 
     def _swing(self, com: Any, comd: Any, plan: StepPlan) -> Controls:

@@ -5,9 +5,11 @@ r"""Compiled one-step plan for one (stance, landing) pair: cost-optimal profile,
    solved exactly by :func:`vhip.solvers.dedicated.kernel.optimize_rows`;
    any :math:`\beta` of :func:`vhip.stepping.core.beta_range` at its
    :math:`\omega_i` then gives a valid plan, so its step times form the range
-   :math:`[t_{sw}(\beta_{hi}), t_{sw}(\beta_{lo})]`. Height change: the cost of
-   the zero-step problem at a fixed switch ratio, minimised over
-   :math:`\alpha` (:data:`ALPHA_SCAN` samples, then golden section).
+   :math:`[t_{sw}(\beta_{hi}), t_{sw}(\beta_{lo})]`. Height change: the switch
+   ratio fixes the profile, so the plan takes the largest :math:`\alpha` (the
+   earliest step) whose cost-optimal profile (the zero-step problem at that
+   ratio) steps no earlier than :math:`T` (:data:`ALPHA_SCAN` samples from 1
+   down, then bisection); the cost is optimal at that ratio.
 2. **Step time.** The earliest time of that range not before the minimum
    swing time :math:`T` (the foot lands as soon as it may), found by
    bisection (:math:`t_{sw}` decreases in :math:`\beta`).
@@ -43,15 +45,10 @@ from .timing import latest_step, root_between, switch_time
 from .verdict import FLAT_TOLERANCE, SWING_TIME_TOO_LONG, alpha_search, hull_omega_range
 
 ALPHA_SCAN = 12
-"""Samples of the switch ratio of the height-change plan before its golden-section refinement."""
-
-ALPHA_GOLDEN = 30
-"""Golden-section iterations of the height-change plan."""
+"""Samples of the switch ratio of the height-change plan (from 1 down) before its bisection."""
 
 BISECTIONS = 50
 """Bisection steps of the step time (on beta) and of the blend (on its weight)."""
-
-_INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
 
 
 class StepKernelResult(NamedTuple):
@@ -202,72 +199,65 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
         if code0 != Code.FEASIBLE_VERDICT.value:
             return _fail(code0, -1.0)
         trial = np.empty(2 * n + 1)
-        best_cost = math.inf
-        best_k = -1
+        # the largest switch ratio (earliest step) whose cost-optimal profile steps at or after T
+        ok_alpha = -1.0
+        bad_alpha = 2.0
         omega = 0.0
         code = Code.FAILURE.value
-        for k in range(ALPHA_SCAN):
+        for k in range(ALPHA_SCAN - 1, 0, -1):
             a_k = k / (ALPHA_SCAN - 1)
             c_k, it, cost_k, om_k = _solve_alpha(
                 rows, nv, st, a_k, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
             )
             iters += it
-            if cost_k < best_cost:
-                best_cost, best_k, omega, alpha_best, code = cost_k, k, om_k, a_k, c_k
+            if cost_k < math.inf and switch_time(trial[: n + 1], s, a_k * om_k)[0] >= min_step_time:
+                ok_alpha, omega, code = a_k, om_k, c_k
                 for i in range(2 * n + 1):
                     out[i] = trial[i]
-        # refine around the best sample (or around the feasible alpha of the verdict)
-        if best_k < 0:
-            _, alpha_seed = alpha_search(rows, nv, st, lim, grid)
-            a = max(alpha_seed - 1.0 / (ALPHA_SCAN - 1), 0.0)
-            b = min(alpha_seed + 1.0 / (ALPHA_SCAN - 1), 1.0)
-            c_k, it, cost_k, om_k = _solve_alpha(
-                rows, nv, st, alpha_seed, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-            )
-            if cost_k < best_cost:
-                best_cost, omega, alpha_best, code = cost_k, om_k, alpha_seed, c_k
-                for i in range(2 * n + 1):
-                    out[i] = trial[i]
+                break
+            bad_alpha = a_k
+        if ok_alpha < 0.0:
+            # no sampled ratio steps late enough (or none is feasible): the latest-step path below
+            b_lo = b_hi = 0.0
+            cost = math.inf
         else:
-            a = max(best_k - 1, 0) / (ALPHA_SCAN - 1)
-            b = min(best_k + 1, ALPHA_SCAN - 1) / (ALPHA_SCAN - 1)
-        x1 = b - _INV_PHI * (b - a)
-        x2 = a + _INV_PHI * (b - a)
-        _, _, f1, _ = _solve_alpha(
-            rows, nv, st, x1, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-        )
-        _, _, f2, _ = _solve_alpha(
-            rows, nv, st, x2, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-        )
-        for _ in range(ALPHA_GOLDEN):
-            if f1 <= f2:
-                b, x2, f2 = x2, x1, f1
-                x1 = b - _INV_PHI * (b - a)
-                _, _, f1, _ = _solve_alpha(
-                    rows, nv, st, x1, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-                )
-            else:
-                a, x1, f1 = x1, x2, f2
-                x2 = a + _INV_PHI * (b - a)
-                _, _, f2, _ = _solve_alpha(
-                    rows, nv, st, x2, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-                )
-        x = 0.5 * (a + b)
-        c_k, it, cost_k, om_k = _solve_alpha(
-            rows, nv, st, x, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-        )
-        if cost_k < best_cost:
-            best_cost, omega, alpha_best, code = cost_k, om_k, x, c_k
-            for i in range(2 * n + 1):
-                out[i] = trial[i]
-        if best_cost == math.inf:
-            return _fail(Code.FAILURE.value, -1.0)
-        cost = best_cost
-        b_lo = b_hi = alpha_best * omega
-        zbar_solved = zbar - alpha_best * dh
-        w_min, w_max, _, _ = alpha_rows(rows, nv, st, alpha_best, lim, delta, lo, hi)
-    latest, _ = switch_time(phi, s, b_lo)
-    earliest, _ = switch_time(phi, s, b_hi)
+            if bad_alpha <= 1.0:
+                lo_a, hi_a = ok_alpha, bad_alpha
+                for _ in range(BISECTIONS):
+                    mid = 0.5 * (lo_a + hi_a)
+                    c_k, it, cost_k, om_k = _solve_alpha(
+                        rows,
+                        nv,
+                        st,
+                        mid,
+                        lim,
+                        grid,
+                        lo,
+                        hi,
+                        ws,
+                        iws,
+                        trial[: n + 1],
+                        trial[n + 1 :],
+                        max_iter,
+                    )
+                    iters += it
+                    if cost_k < math.inf and switch_time(trial[: n + 1], s, mid * om_k)[0] >= min_step_time:
+                        lo_a, omega, code = mid, om_k, c_k
+                        for i in range(2 * n + 1):
+                            out[i] = trial[i]
+                    else:
+                        hi_a = mid
+                ok_alpha = lo_a
+            alpha_best = ok_alpha
+            cost = stiffness_variation_cost(phi, delta)
+            b_lo = b_hi = alpha_best * omega
+            zbar_solved = zbar - alpha_best * dh
+            w_min, w_max, _, _ = alpha_rows(rows, nv, st, alpha_best, lim, delta, lo, hi)
+    if flat or cost < math.inf:
+        latest, _ = switch_time(phi, s, b_lo)
+        earliest, _ = switch_time(phi, s, b_hi)
+    else:
+        latest = earliest = -1.0
     beta = b_hi
     if latest >= min_step_time:
         if earliest < min_step_time:
@@ -295,7 +285,7 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
         t_hi_blend, b_hi_blend = _blend_time(1.0, start, best, st, rows, nv, lim, grid, lo, hi, work)
         tau_lo, tau_hi = 0.0, 1.0
         final = np.empty(n + 1)
-        if t_hi_blend >= min_step_time and not latest_when_binding:
+        if t_hi_blend >= min_step_time and not latest_when_binding and (flat or cost < math.inf):
             for i in range(n + 1):
                 final[i] = work[2, i]
             beta = b_hi_blend
@@ -399,4 +389,4 @@ def _warmup() -> None:
         )
 
 
-__all__ = ["ALPHA_GOLDEN", "ALPHA_SCAN", "BISECTIONS", "StepKernelResult", "plan_pair"]
+__all__ = ["ALPHA_SCAN", "BISECTIONS", "StepKernelResult", "plan_pair"]

@@ -1,0 +1,52 @@
+"""``vhip step``: a run with a step, outputs checked before work, one-line errors, figures and a map."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from vhip.cli import main
+
+pytestmark = pytest.mark.integration
+
+
+def test_step_run_and_outputs(tmp_path, capsys):
+    out_json = tmp_path / "run.json"
+    plot = tmp_path / "run.png"
+    fmap = tmp_path / "map.png"
+    argv = ["step", "--speed", "0.9", "--min-step-time", "0.2", "--json", str(out_json), "--plot", str(plot)]
+    code = main([*argv, "--map", str(fmap)])
+    text = capsys.readouterr().out
+    assert code == 0, text
+    assert "steps taken        1" in text and "came to rest       yes" in text and "plan time" in text
+    assert json.loads(out_json.read_text())["metrics"]["came_to_rest"] is True
+    assert plot.stat().st_size > 10_000 and fmap.stat().st_size > 10_000
+
+
+def test_step_too_fast_exits_1(capsys):
+    assert main(["step", "--speed", "3.0"]) == 1
+    assert "came to rest       no" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["step", "--plot", "/nonexistent/dir/run.png"],
+        ["step", "--plot", "run.txt"],
+        ["step", "--min-step-time", "-1"],
+        ["step", "--scenario", "C"],
+    ],
+)
+def test_bad_options_exit_2(argv, capsys):
+    with pytest.raises(SystemExit) as exc:
+        code = main(argv)
+        raise SystemExit(code)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") <= 3 and "error" in err
+
+
+def test_grid_of_candidates(capsys):
+    assert main(["step", "--speed", "1.0", "--grid", "3", "3", "--lateral", "0.1"]) == 0
+    assert "9 candidate(s)" in capsys.readouterr().out

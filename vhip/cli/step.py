@@ -1,0 +1,207 @@
+"""``vhip step``: take a step when balance in place is impossible (issue 13).
+
+Default: scenario B of the stepping notes (CoM above the stance foot, one foothold 0.45 m ahead),
+1.2 m/s along x, no swing-time limit. ``--study`` prints the notes' table instead (slow: minutes).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from typing import Any
+
+import numpy as np
+
+from ..viz.style import FIGURE_FORMATS
+from ..viz.video import FORMATS as VIDEO_FORMATS
+from ..viz.video import check_output
+from ._common import count, fmt, number
+
+DESCRIPTION = """\
+Push recovery with one step of the variable-height inverted pendulum (T-RO 2019 one-step model,
+exact verdicts). The stepping controller balances in place while it can, otherwise steps to the best
+candidate foothold (criterion --criterion), then stops on it. Scenarios of the stepping notes: B (CoM
+above the stance foot) and A (stance foot 0.35 m ahead of the CoM); lambda in [0.1 g, 2 g],
+z_f = 0.8 m, feet 0.12 x 0.06 m half-sizes. --staircase walks a capture-walkgen staircase instead.
+"""
+
+G = 9.81
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """The options of ``vhip step``."""
+    scene = parser.add_argument_group("scenario (world frame, metres)")
+    scene.add_argument("--scenario", choices=("B", "A"), default="B", help="the notes' scenario")
+    scene.add_argument("--distance", type=number(0.0, strict=True), default=0.45, help="step length d [m]")
+    scene.add_argument("--rise", type=number(), default=0.0, help="height of the foothold [m] (stairs)")
+    scene.add_argument("--lateral", type=number(), default=0.0, help="lateral offset of the foothold [m]")
+    scene.add_argument(
+        "--grid",
+        nargs=2,
+        type=count(1, 200),
+        metavar=("NX", "NY"),
+        default=None,
+        help="candidate footholds on a grid of NX x NY around the foothold (0.3 x 0.4 m) instead of one",
+    )
+    scene.add_argument("--speed", type=number(), default=1.2, help="initial CoM speed along x [m/s]")
+    scene.add_argument(
+        "--push",
+        nargs=4,
+        type=number(),
+        action="append",
+        metavar=("T", "VX", "VY", "VZ"),
+        default=[],
+        help="velocity impulse at time T [s] (repeatable)",
+    )
+    ctl = parser.add_argument_group("stepping controller")
+    ctl.add_argument(
+        "--min-step-time", type=number(0.0), default=0.0, help="shortest swing, lift-off to touchdown [s]"
+    )
+    ctl.add_argument(
+        "--criterion", choices=("cost", "latest", "nearest"), default="cost", help="foothold choice"
+    )
+    ctl.add_argument("--nb-steps", type=count(2, 1000), default=10, help="grid size N")
+    ctl.add_argument("--dt", type=number(0.0, strict=True), default=0.03, help="control period [s]")
+    ctl.add_argument("--duration", type=number(0.0, strict=True), default=5.0, help="simulated time [s]")
+    ctl.add_argument(
+        "--staircase", choices=("regular", "elliptic"), default=None, help="walk a capture-walkgen staircase"
+    )
+    out = parser.add_argument_group("outputs")
+    out.add_argument("--json", metavar="FILE.json", help="save the run (time series and metrics) as JSON")
+    out.add_argument("--plot", metavar="FILE.png", help="figure of the run (needs the plot extra)")
+    out.add_argument(
+        "--map", metavar="FILE.png", help="foothold map of the initial state (needs the plot extra)"
+    )
+    out.add_argument(
+        "--animate", metavar="FILE", help="render the run to .mp4 or .gif (needs the plot extra)"
+    )
+    out.add_argument(
+        "--fps", type=number(0.0, strict=True), default=30.0, help="frames per second of --animate"
+    )
+    out.add_argument("--study", action="store_true", help="print the stepping notes' table (minutes)")
+
+
+def check_outputs(args: argparse.Namespace) -> None:
+    """Check every output path before any work (RenderError naming the option)."""
+    if args.json:
+        check_output(args.json, (".json",), "--json")
+    for option in ("plot", "map"):
+        if getattr(args, option):
+            check_output(getattr(args, option), FIGURE_FORMATS, f"--{option}")
+    if args.animate:
+        check_output(args.animate, VIDEO_FORMATS, "--animate")
+
+
+def _limits() -> dict[str, float]:
+    return {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
+
+
+def _setup(args: argparse.Namespace) -> tuple[Any, list[Any], np.ndarray, np.ndarray, bool]:
+    """Stance, candidates, initial state and whether the candidates are a sequence to walk."""
+    from ..analysis.stepping import scenario
+    from ..stepping.maps import FootholdGrid
+
+    if args.staircase:
+        from ..stepping import staircases
+
+        contacts = staircases.contacts(args.staircase)
+        com, comd = staircases.start_state(contacts)
+        return contacts[0], contacts[1:], com, comd, True
+    stance, target, com = scenario(args.scenario, args.distance, args.rise)
+    target_point = target.position + np.array([0.0, args.lateral, 0.0])
+    if args.grid is not None:
+        nx, ny = args.grid
+        grid = FootholdGrid(
+            x=target_point[0] + np.linspace(-0.15, 0.15, nx) if nx > 1 else [target_point[0]],
+            y=target_point[1] + np.linspace(-0.2, 0.2, ny) if ny > 1 else [target_point[1]],
+            z=args.rise,
+        )
+        candidates = grid.contacts()
+    else:
+        from ..model.contact import Contact
+
+        candidates = [Contact(target_point, half_sizes=(0.12, 0.06))]
+    return stance, candidates, com, np.array([args.speed, 0.0, 0.0]), False
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``vhip step``; returns 0 when the CoM came to rest, 1 otherwise."""
+    from ..analysis import stepping as study
+    from ..simulation import simulate
+    from ..stepping import StepStabilizer, one_step_codes
+
+    check_outputs(args)
+    if args.study:
+        print(study.format_table(study.table(show=True)))
+        return 0
+    stance, candidates, com, comd, walk = _setup(args)
+    limits = _limits()
+    controller = StepStabilizer(
+        stance, candidates, min_step_time=args.min_step_time, dt=args.dt, nb_steps=args.nb_steps,
+        criterion=args.criterion, sequence=walk, **limits,
+    )  # fmt: skip
+    if not walk:
+        codes, _ = one_step_codes(
+            stance,
+            candidates[:1],
+            com,
+            comd,
+            min_step_time=args.min_step_time,
+            nb_steps=args.nb_steps,
+            **limits,
+        )
+    pushes = [(p[0], p[1:]) for p in args.push]
+    result = simulate(controller, com, comd, dt=args.dt, duration=args.duration, pushes=pushes)
+    m = result.metrics
+    lines = [
+        f"vhip step: {'staircase ' + args.staircase if walk else 'scenario ' + args.scenario}, "
+        f"{len(candidates)} candidate(s), min step time {args.min_step_time:g} s, dt {args.dt:g} s",
+        f"  initial speed      {math.sqrt(float(comd @ comd)):.2f} m/s",
+    ]
+    if not walk:
+        verdict = "yes" if codes[0, 0] == -1 else "no"
+        lines.append(f"  one-step verdict   {verdict} (first foothold, first cycle)")
+    lines.append(f"  steps taken        {controller.steps}")
+    if m["came_to_rest"]:
+        lines.append(
+            f"  came to rest       yes, after {m['time_to_rest']:.2f} s on contact {result.contact_index[-1]}"
+        )
+    else:
+        lines.append(f"  came to rest       no: {m['failure'] or 'not within the duration'}")
+    lines.append(
+        f"  lambda applied     {fmt(m['lambda_applied_min'])} .. {fmt(m['lambda_applied_max'])} s^-2"
+    )
+    margin = m["cop_margin"]
+    if margin is not None:
+        lines.append(f"  CoP margin         {max(margin, 0.0) * 1e3:.2f} mm (on the foot in contact)")
+    if controller.plan_times:
+        times = np.array(controller.plan_times) * 1e6
+        lines.append(
+            f"  plan time          median {np.median(times):.0f} us, p99 {np.percentile(times, 99):.0f} us "
+            f"({len(times)} plans)"
+        )
+    print("\n".join(lines))
+    if args.json:
+        print(f"  saved              {result.save_json(args.json)}")
+    if args.plot:
+        from ..viz.step_plots import save_step_figure
+
+        print(f"  figure             {save_step_figure(result, args.plot)}")
+    if args.map and not walk:
+        from ..stepping.maps import FootholdGrid, foothold_map
+        from ..viz.step_plots import save_foothold_map
+
+        x0 = stance.position[0]
+        grid = FootholdGrid(x=np.linspace(x0 - 0.8, x0 + 0.8, 81), y=np.linspace(-0.6, 0.6, 61), z=args.rise)
+        fmap = foothold_map(stance, grid, com, comd, min_step_time=args.min_step_time, **limits)
+        print(
+            f"  foothold map       {save_foothold_map(fmap, stance, args.map)} ({fmap.rate:.0f} footholds/s)"
+        )
+    if args.animate:
+        from ..viz.step_plots import animate_step_run
+
+        print(f"  animation          {animate_step_run(result, args.animate, fps=args.fps)}")
+    return 0 if result.came_to_rest else 1
+
+
+__all__ = ["DESCRIPTION", "add_arguments", "check_outputs", "run"]

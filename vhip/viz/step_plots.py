@@ -1,0 +1,147 @@
+r"""Figures of stepping: a run with support switches, and foothold maps.
+
+* :func:`save_step_figure`: top view of the feet with the CoM ground track
+  and the CoP on each foot (coloured by support), a side view, and the time
+  series of the CoM height above the support, :math:`\lambda` [s^-2] and the
+  support index; touchdowns are marked.
+* :func:`save_foothold_map`: which footholds of a grid bring the state to
+  rest in one step (and, with a minimum swing time, the latest touchdown [s]).
+* :func:`animate_step_run`: the run's animation
+  (:func:`vhip.viz.animation.animate_run` draws every contact of the run, so
+  the swing target from the start, and the CoP on both feet).
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any
+
+import numpy as np
+
+from ..simulation.result import SimulationResult
+from ..stepping.maps import FootholdMap
+from .animation import animate_run
+from .run_plots import check_result
+from .style import COLORS, bounds_lines, check_figure_path, figure
+
+SUPPORT_COLORS = ("tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
+
+
+def _support_color(k: int) -> str:
+    return SUPPORT_COLORS[k % len(SUPPORT_COLORS)]
+
+
+def _draw_feet_top(ax: Any, contacts: list, target_index: int | None = None) -> None:
+    for k, contact in enumerate(contacts):
+        verts = contact.world_vertices
+        closed = np.vstack([verts, verts[:1]])
+        ax.fill(closed[:, 0], closed[:, 1], color=COLORS["polygon"], alpha=0.25 if k else 0.4)
+        ax.plot(closed[:, 0], closed[:, 1], color=_support_color(k), lw=1.2)
+        ax.plot(*contact.position[:2], "+", color="k", ms=7)
+
+
+def touchdowns(result: SimulationResult) -> np.ndarray:
+    """Times [s] at which the support changed."""
+    index = result.contact_index
+    changes = np.nonzero(np.diff(index) != 0)[0] + 1
+    return result.t[changes]
+
+
+def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], title: str | None = None) -> str:
+    """Save the figure of a stepping run (module docstring); returns the path."""
+    check_result(result)
+    path = check_figure_path(path)
+    fig = figure((12.0, 7.5))
+    grid = fig.add_gridspec(3, 2, width_ratios=(1.2, 1.0))
+    top = fig.add_subplot(grid[:2, 0])
+    side = fig.add_subplot(grid[2, 0])
+    _draw_feet_top(top, result.contacts)
+    top.plot(result.com[:, 0], result.com[:, 1], color=COLORS["com"], lw=1.8, label="CoM ground track")
+    for k in np.unique(result.contact_index):
+        sel = result.contact_index == k
+        top.plot(*result.cop[sel, :2].T, ".", color=_support_color(int(k)), ms=4, label=f"CoP on contact {k}")
+    top.plot(*result.rest_point[:2], "*", color="k", ms=10, label="rest point")
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_xlabel("x [m]")
+    top.set_ylabel("y [m]")
+    top.set_title("Feet, CoM ground track and CoP on each support (top view)")
+    top.legend(fontsize="x-small", loc="best")
+    side.plot(result.com[:, 0], result.com[:, 2], color=COLORS["com"], lw=1.8, label="CoM")
+    for k in np.unique(result.contact_index):
+        sel = result.contact_index == k
+        side.plot(result.cop[sel, 0], result.cop[sel, 2], ".", color=_support_color(int(k)), ms=4)
+    for contact in result.contacts:
+        xs = contact.world_vertices[:, 0]
+        side.plot([xs.min(), xs.max()], [contact.position[2]] * 2, color="k", lw=3)
+    side.set_xlabel("x [m]")
+    side.set_ylabel("z [m]")
+    side.set_title("Side view")
+    side.grid(alpha=0.3)
+    t = result.t
+    heights = np.array([result.contacts[i].position[2] for i in result.contact_index])
+    ax_h = fig.add_subplot(grid[0, 1])
+    ax_h.plot(t, result.com[: len(t), 2] - heights, color=COLORS["com"], label="CoM above the support point")
+    bounds_lines(ax_h, *result.rest_heights, "target height")
+    ax_h.set_ylabel("height [m]")
+    ax_l = fig.add_subplot(grid[1, 1], sharex=ax_h)
+    ax_l.step(t, result.lambda_i, where="post", color=COLORS["lambda"], label=r"$\lambda$")
+    bounds_lines(ax_l, *result.lambda_bounds, "bounds")
+    ax_l.set_ylabel(r"$\lambda$ [s$^{-2}$]")
+    ax_s = fig.add_subplot(grid[2, 1], sharex=ax_h)
+    ax_s.step(t, result.contact_index, where="post", color="k", label="support index")
+    ax_s.set_ylabel("support")
+    ax_s.set_xlabel("time [s]")
+    for ax in (ax_h, ax_l, ax_s):
+        for td in touchdowns(result):
+            ax.axvline(td, color="0.5", ls=":", lw=1.0)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize="x-small", loc="upper right")
+    steps = len(touchdowns(result))
+    fig.suptitle(
+        title
+        if title is not None
+        else f"Stepping run: {steps} step(s), came to rest: {'yes' if result.came_to_rest else 'no'}",
+        fontsize="large",
+    )
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def save_foothold_map(
+    fmap: FootholdMap, stance: Any, path: str | os.PathLike[str], title: str | None = None
+) -> str:
+    """Save a foothold map: capturable footholds (and the latest touchdown [s] with a swing-time limit)."""
+    path = check_figure_path(path)
+    grid = fmap.grid
+    x = np.asarray(grid.x)
+    y = np.asarray(grid.y)
+    fig = figure((7.5, 5.5))
+    ax = fig.add_subplot()
+    extent = (x[0], x[-1], y[0], y[-1]) if len(x) > 1 and len(y) > 1 else None
+    if fmap.min_step_time > 0.0:
+        values = np.where(fmap.capturable, fmap.latest, np.nan)
+        image = ax.imshow(values, origin="lower", extent=extent, aspect="auto", cmap="viridis")
+        fig.colorbar(image, ax=ax, label="latest touchdown [s]")
+    else:
+        image = ax.imshow(fmap.capturable.astype(float), origin="lower", extent=extent, aspect="auto",
+                          cmap="Greens", vmin=0.0, vmax=1.0)  # fmt: skip
+    _draw_feet_top(ax, [stance])
+    ax.set_xlabel("foothold x [m]")
+    ax.set_ylabel("foothold y [m]")
+    share = 100.0 * fmap.capturable.mean()
+    default = (
+        f"One-step capturable footholds ({share:.0f}% of {fmap.codes.size}, T >= {fmap.min_step_time:g} s)"
+    )
+    ax.set_title(title if title is not None else default)
+    fig.savefig(path, dpi=110)
+    return path
+
+
+def animate_step_run(
+    result: SimulationResult, path: str | os.PathLike[str], fps: float = 30, **kwargs: Any
+) -> str:
+    """Animation of a stepping run (module docstring); returns the path."""
+    return animate_run(result, path, fps=fps, **kwargs)
+
+
+__all__ = ["animate_step_run", "save_foothold_map", "save_step_figure", "touchdowns"]
