@@ -256,7 +256,90 @@ def walk_staircase(
     }
 
 
-def main() -> None:  # pragma: no cover - a study, run by hand
+def benchmark(repeat: int = 200) -> dict[str, float]:
+    """Median timings [us] of the verdicts and plans (N = 10, scenario B, d = 0.45) and map rates [1/s].
+
+    Verdicts are timed per state inside one batched call of 1000 states (no Python overhead);
+    ``plan_*_kernel`` is one compiled plan, ``plan_step`` the public call (validation included).
+    """
+    from ..stepping.capturable import landing_pairs, setup
+    from ..stepping.maps import FootholdGrid, foothold_map
+    from ..stepping.model import horizontal_vertices
+    from ..stepping.plan import plan_step
+    from ..stepping.plan_kernel import plan_pair
+    from ..stepping.verdict import batch_codes
+
+    stance, target, com = scenario("B", 0.45)
+    stair = Contact([0.3, 0.0, 0.15], half_sizes=FOOT)
+    out: dict[str, float] = {}
+    rng = np.random.default_rng(0)
+    coms = np.tile(com, (1000, 1))
+    comds = np.zeros((1000, 3))
+    comds[:, 0] = rng.uniform(0.3, 1.9, 1000)
+    verts = horizontal_vertices(stance)
+    for label, foothold, T in (("flat", target, 0.0), ("stairs", stair, 0.0), ("swing 0.3 s", target, 0.3)):
+        data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], T, 10, G)
+        pairs = landing_pairs(stance, [foothold])
+        codes = np.empty((1000, 1), np.int64)
+        latest = np.empty((1000, 1))
+        m = 1000 if T == 0.0 else 100
+        args = (coms[:m], comds[:m], verts, len(verts), pairs, data.limits.record, data.limits.grid, T)
+        outputs = (codes[:m], latest[:m])
+        out[f"verdict {label} [us]"] = (
+            timed(lambda a=args, o=outputs: batch_codes(*a, *o), max(repeat // 20, 3)) / m * 1e6
+        )
+    data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], 0.0, 10, G)
+    buffer = np.empty(21)
+    for label, foothold, T, speed in (
+        ("plan flat kernel", target, 0.0, 1.2),
+        ("plan stairs kernel", stair, 0.0, 1.0),
+        ("plan swing 0.3 s not binding kernel", target, 0.3, 0.6),
+        ("plan swing 0.3 s binding kernel", target, 0.3, 0.9),
+    ):
+        pairs = landing_pairs(stance, [foothold])
+        v = np.array([speed, 0.0, 0.0])
+        out[f"{label} [us]"] = (
+            timed(
+                lambda pairs=pairs, v=v, T=T: plan_pair(
+                    com,
+                    v,
+                    verts,
+                    len(verts),
+                    pairs,
+                    data.limits.record,
+                    data.limits.grid,
+                    T,
+                    200,
+                    True,
+                    buffer,
+                ),
+                repeat if T == 0.0 else repeat // 4,
+            )
+            * 1e6
+        )
+    out["plan_step flat (public call) [us]"] = (
+        timed(lambda: plan_step(stance, [target], com, [1.2, 0, 0], **LIMITS), repeat) * 1e6
+    )
+    grid = FootholdGrid(x=np.linspace(-0.8, 0.8, 321), y=np.linspace(-0.6, 0.6, 241))
+    fmap = foothold_map(stance, grid, com, [1.0, 0, 0], **LIMITS)
+    fmap = foothold_map(stance, grid, com, [1.0, 0, 0], **LIMITS)
+    out["foothold map T = 0 [footholds/s]"] = fmap.rate
+    small = FootholdGrid(x=np.linspace(-0.8, 0.8, 41), y=np.linspace(-0.6, 0.6, 31))
+    out["foothold map T = 0.3 s [footholds/s]"] = foothold_map(
+        stance, small, com, [0.8, 0, 0], min_step_time=0.3, **LIMITS
+    ).rate
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:  # pragma: no cover - a study, run by hand
+    """``python -m vhip.analysis.stepping [--bench]``: the tables of STEPPING_STATUS.md (or the timings)."""
+    import sys
+
+    args = sys.argv[1:] if argv is None else argv
+    if "--bench" in args:
+        for key, value in benchmark().items():
+            print(f"{key:45s} {value:12.1f}")
+        return
     rows = table(show=True)
     print(format_table(rows))
     for name, d, T in (("B", 0.45, 0.0), ("A", 0.30, 0.0), ("B", 0.45, 0.3)):
@@ -281,6 +364,7 @@ __all__ = [
     "LIMITS",
     "NOTES",
     "Sweep",
+    "benchmark",
     "closed_loop_limit",
     "format_table",
     "lipm_limit",
