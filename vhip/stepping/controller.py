@@ -50,9 +50,10 @@ from ..exceptions import NoSolutionFound, ProblemError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
-from .capturable import landing_pairs, setup
+from .capturable import codes_for, landing_pairs, setup
 from .model import OVERLAP_TOLERANCE, check_stance, horizontal_vertices, polygons_overlap
 from .plan import CRITERIA, StepPlan, candidate_contacts, plan_pairs
+from .verdict import FLAT_TOLERANCE
 
 COP_TOLERANCE = 1e-9
 """Largest distance [m] a planned takeoff CoP may lie outside the stance polygon before it is projected in."""
@@ -243,6 +244,12 @@ class StepStabilizer(Controller):
             self.target = plan.contact
             self.swing_time = 0.0
             return self._swing(c, v, plan)
+        if (
+            self._remaining() == 0.0
+            and self._height_change(self.target)
+            and self._can_land(c, v, self.target)
+        ):
+            return self._touch_down(c, v, self.target)
         plan = self._plan([self.target], c, v, self._remaining())
         if not plan.found and not self.sequence:
             plan = self._plan(self._footholds(), c, v, self._remaining())
@@ -250,6 +257,55 @@ class StepStabilizer(Controller):
             raise NoStepFound(None, plan)
         self.target = plan.contact
         return self._swing(c, v, plan)
+
+    def _touch_down(self, com: Any, comd: Any, landing: Contact) -> Controls:
+        """Switch the support to ``landing`` and return the controls of the new stance for this cycle."""
+        self.stance = landing
+        self.target = None
+        self.swing_time = 0.0
+        self.steps += 1
+        if self.sequence:
+            self._next += 1
+        self._landed = True  # at most one touchdown per cycle
+        try:
+            return self.compute(com, comd)
+        finally:
+            self._landed = False
+
+    def _height_change(self, landing: Contact | None) -> bool:
+        """Whether the landing point is off the stance plane (a stair)."""
+        return landing is not None and abs(self.stance.height_above(landing.position)) > FLAT_TOLERANCE
+
+    def _can_land(self, com: Any, comd: Any, landing: Contact) -> bool:
+        """Whether the stabilizer of ``landing`` has a plan now and one cycle ahead (then land now).
+
+        On a stair the plan's switch ratio fixes its profile, and with no swing time left the
+        earliest step is the edge of feasibility (alpha -> 1), which replanning cannot follow:
+        the foot lands as soon as the landing contact can take the state.
+        """
+        if self._landed:
+            return False
+        if self.sequence and self._next + 1 < len(self.candidates):
+            # walking on: land when the next step is possible from the landing contact
+            following = self.candidates[self._next + 1]
+            pairs = landing_pairs(landing, [following], "candidates")
+            codes, _ = codes_for(landing, pairs, com[None, :], comd[None, :], self._data)
+            return bool(codes[0, 0] == -1)
+        stab = self._stabilizer(landing)
+        try:
+            controls = stab.compute(com, comd)
+        except NoSolutionFound:
+            return False
+        if controls.at_rest:
+            return True
+        c1, v1 = integrate_unchecked(
+            com, comd, np.asarray(controls.cop), controls.lambda_i, self.dt, self.gravity
+        )
+        try:
+            stab.compute(c1, v1)
+        except NoSolutionFound:
+            return False
+        return True
 
     def _remaining(self) -> float:
         """Swing time left [s], rounded up to whole cycles: the CoP can only switch at a cycle boundary."""
@@ -282,19 +338,8 @@ class StepStabilizer(Controller):
     def _swing(self, com: Any, comd: Any, plan: StepPlan) -> Controls:
         """Follow a found plan this cycle, or touch down when the step is due within half a cycle."""
         if plan.step_time <= 0.5 * self.dt and not self._landed:
-            landing = plan.contact
-            assert landing is not None
-            self.stance = landing
-            self.target = None
-            self.swing_time = 0.0
-            self.steps += 1
-            if self.sequence:
-                self._next += 1
-            self._landed = True  # at most one touchdown per cycle
-            try:
-                return self.compute(com, comd)
-            finally:
-                self._landed = False
+            assert plan.contact is not None
+            return self._touch_down(com, comd, plan.contact)
         self.swing_time += self.dt
         assert plan.cop_takeoff is not None and plan.lambda_i is not None and plan.omega_i is not None
         cop = plan.cop_takeoff

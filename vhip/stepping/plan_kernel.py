@@ -6,10 +6,12 @@ r"""Compiled one-step plan for one (stance, landing) pair: cost-optimal profile,
    any :math:`\beta` of :func:`vhip.stepping.core.beta_range` at its
    :math:`\omega_i` then gives a valid plan, so its step times form the range
    :math:`[t_{sw}(\beta_{hi}), t_{sw}(\beta_{lo})]`. Height change: the switch
-   ratio fixes the profile, so the plan takes the largest :math:`\alpha` (the
-   earliest step) whose cost-optimal profile (the zero-step problem at that
-   ratio) steps no earlier than :math:`T` (:data:`ALPHA_SCAN` samples from 1
-   down, then bisection); the cost is optimal at that ratio.
+   ratio fixes the profile. The plan takes the middle of the feasible ratios
+   that step no earlier than :math:`T`: between the smallest feasible
+   :math:`\alpha` and the largest (the earliest step) whose cost-optimal
+   profile (the zero-step problem at that ratio) steps at or after :math:`T`
+   (:data:`ALPHA_SCAN` samples, then bisections): both ends are edges of
+   feasibility that replanning could not follow. The cost is optimal at that ratio.
 2. **Step time.** The earliest time of that range not before the minimum
    swing time :math:`T` (the foot lands as soon as it may), found by
    bisection (:math:`t_{sw}` decreases in :math:`\beta`).
@@ -195,7 +197,7 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
         b_lo, b_hi = beta_range(rows, nv, cx, cy, vx, vy, omega)
         b_lo = min(b_lo, b_hi)
     else:
-        code0, _ = alpha_search(rows, nv, st, lim, grid)
+        code0, alpha_seed = alpha_search(rows, nv, st, lim, grid)
         if code0 != Code.FEASIBLE_VERDICT.value:
             return _fail(code0, -1.0)
         trial = np.empty(2 * n + 1)
@@ -216,6 +218,16 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
                     out[i] = trial[i]
                 break
             bad_alpha = a_k
+        if ok_alpha < 0.0 and alpha_seed > 0.0:
+            # feasible ratios between the samples: start from the verdict's
+            c_k, it, cost_k, om_k = _solve_alpha(
+                rows, nv, st, alpha_seed, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+            )
+            if cost_k < math.inf and switch_time(trial[: n + 1], s, alpha_seed * om_k)[0] >= min_step_time:
+                ok_alpha, omega, code = alpha_seed, om_k, c_k
+                bad_alpha = min(alpha_seed + 1.0 / (ALPHA_SCAN - 1), 1.0)
+                for i in range(2 * n + 1):
+                    out[i] = trial[i]
         if ok_alpha < 0.0:
             # no sampled ratio steps late enough (or none is feasible): the latest-step path below
             b_lo = b_hi = 0.0
@@ -248,6 +260,38 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
                     else:
                         hi_a = mid
                 ok_alpha = lo_a
+            # the smallest feasible ratio (by bisection below the first feasible sample), then the middle
+            low_ok = ok_alpha
+            low_bad = 0.0
+            for k in range(1, ALPHA_SCAN):
+                a_k = k / (ALPHA_SCAN - 1)
+                if a_k >= ok_alpha:
+                    break
+                c_k, it, cost_k, om_k = _solve_alpha(
+                    rows, nv, st, a_k, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+                )
+                if cost_k < math.inf:
+                    low_ok = a_k
+                    break
+                low_bad = a_k
+            for _ in range(BISECTIONS // 2):
+                mid = 0.5 * (low_bad + low_ok)
+                c_k, it, cost_k, om_k = _solve_alpha(
+                    rows, nv, st, mid, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+                )
+                if cost_k < math.inf:
+                    low_ok = mid
+                else:
+                    low_bad = mid
+            middle = 0.5 * (low_ok + ok_alpha)
+            c_k, it, cost_k, om_k = _solve_alpha(
+                rows, nv, st, middle, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+            )
+            iters += it
+            if cost_k < math.inf and switch_time(trial[: n + 1], s, middle * om_k)[0] >= min_step_time:
+                ok_alpha, omega, code = middle, om_k, c_k
+                for i in range(2 * n + 1):
+                    out[i] = trial[i]
             alpha_best = ok_alpha
             cost = stiffness_variation_cost(phi, delta)
             b_lo = b_hi = alpha_best * omega
