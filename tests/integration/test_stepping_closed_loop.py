@@ -91,3 +91,18 @@ def test_no_step_found_is_a_failure_not_a_crash():
     controller = vhip.StepStabilizer(stance, [target], **KW)
     result = vhip.simulate(controller, [0, 0, 0.8], [3.0, 0, 0], duration=1.0)
     assert result.failure is not None and "too_fast" in result.failure
+
+
+@pytest.mark.parametrize("name", ["regular", "elliptic"])
+def test_walk_the_capture_walkgen_staircases(name):
+    row = study.walk_staircase(name, min_step_time=0.3)
+    assert row["success"], row["failure"]
+    assert row["steps"] == row["contacts"] - 1
+    assert row["cop_margin"] >= -1e-9
+    assert (
+        KW["lambda_min"] * (1 - 1e-12)
+        <= row["lambda_min"]
+        <= row["lambda_max"]
+        <= KW["lambda_max"] * (1 + 1e-12)
+    )
+    check_controls(row["result"])

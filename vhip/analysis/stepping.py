@@ -236,7 +236,7 @@ def walk_staircase(
         stairs[0], stairs[1:], min_step_time=min_step_time, dt=dt, sequence=True, **LIMITS
     )
     com, comd = staircases.start_state(stairs)
-    duration = duration if duration is not None else 1.0 * len(stairs) + 3.0
+    duration = duration if duration is not None else 2.0 * len(stairs) + 5.0
     result = simulate(controller, com, comd, dt=dt, duration=duration)  # starts at rest: no stop_at_rest
     times = np.array(controller.plan_times) * 1e6
     lam = result.lambda_range

@@ -94,6 +94,8 @@ class StepStabilizer(Controller):
         cop_gain: CoP gain of the in-place stabilizers (see :class:`vhip.control.Stabilizer3D`).
         rest_tolerance: Rest tolerance of the in-place stabilizers [m] and [m/s].
         mass: Mass [kg] for contact forces.
+        step_duration: Walking (``sequence``): the swing time aimed at [s] (the plan steps then when
+            it can, else as soon as ``min_step_time`` allows), so that each step moves the CoM on.
         lookahead: In the balance phase, also solve the in-place problem of the state one cycle
             ahead; when it has no solution, step now if a step is possible (the in-place
             stabilizer can lose its plan after a feasible first cycle near its limits, and a
@@ -122,6 +124,7 @@ class StepStabilizer(Controller):
         rest_tolerance: float = DEFAULT_REST_TOLERANCE,
         mass: float | None = None,
         lookahead: bool = True,
+        step_duration: float = 0.6,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
@@ -129,6 +132,7 @@ class StepStabilizer(Controller):
         self.criterion = check.choice("criterion", criterion, CRITERIA)
         self.sequence = check.boolean("sequence", sequence)
         self.lookahead = check.boolean("lookahead", lookahead)
+        self.step_duration = check.nonnegative("step_duration", step_duration, unit="s")
         self.candidates = tuple(candidate_contacts(candidates))
         if not self.candidates:
             raise ProblemError("candidates", [], "needs at least one candidate foothold")
@@ -238,7 +242,11 @@ class StepStabilizer(Controller):
             if not footholds:
                 if in_place is not None:
                     raise in_place
-            plan = self._plan(footholds, c, v, self._remaining())
+            plan = None
+            if self.sequence and self.step_duration > 0.0:
+                plan = self._plan(footholds, c, v, max(self._remaining(), self.step_duration))
+            if plan is None or not plan.found:
+                plan = self._plan(footholds, c, v, self._remaining())
             if not plan.found:
                 raise NoStepFound(in_place, plan)
             self.target = plan.contact
@@ -250,7 +258,13 @@ class StepStabilizer(Controller):
             and self._can_land(c, v, self.target)
         ):
             return self._touch_down(c, v, self.target)
-        plan = self._plan([self.target], c, v, self._remaining())
+        plan = None
+        if self.sequence and self.step_duration > self.swing_time + 0.5 * self.dt:
+            plan = self._plan(
+                [self.target], c, v, max(self._remaining(), self.step_duration - self.swing_time)
+            )
+        if plan is None or not plan.found:
+            plan = self._plan([self.target], c, v, self._remaining())
         if not plan.found and not self.sequence:
             plan = self._plan(self._footholds(), c, v, self._remaining())
         if not plan.found:

@@ -218,6 +218,19 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
                     out[i] = trial[i]
                 break
             bad_alpha = a_k
+        if ok_alpha < 0.0 and alpha_seed == 0.0 and ALPHA_SCAN > 1:
+            # feasible only below the first sample: the largest feasible ratio there, by bisection
+            lo_a, hi_a = 0.0, 1.0 / (ALPHA_SCAN - 1)
+            for _ in range(BISECTIONS // 2):
+                mid = 0.5 * (lo_a + hi_a)
+                c_k, it, cost_k, om_k = _solve_alpha(
+                    rows, nv, st, mid, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+                )
+                if cost_k < math.inf:
+                    lo_a = mid
+                else:
+                    hi_a = mid
+            alpha_seed = lo_a
         if ok_alpha < 0.0 and alpha_seed > 0.0:
             # feasible ratios between the samples: start from the verdict's
             c_k, it, cost_k, om_k = _solve_alpha(
