@@ -155,6 +155,8 @@ class StepStabilizer(Controller):
             mass=mass,
         )
         self._stabilizers: dict[int, Stabilizer3D] = {}
+        self._pairs: dict[tuple[int, ...], Any] = {}
+        self._reachable: dict[int, list[Contact]] = {}
         first = self._stabilizer(contact)
         self.contact = contact
         self.gravity = first.gravity
@@ -201,13 +203,16 @@ class StepStabilizer(Controller):
         """Candidates for a step from the current stance (a sequence: its next contact)."""
         if self.sequence:
             return list(self.candidates[self._next : self._next + 1])
-        stance_poly = horizontal_vertices(self.stance)
-        return [
-            c
-            for c in self.candidates
-            if c is not self.stance
-            and not polygons_overlap(stance_poly, horizontal_vertices(c), OVERLAP_TOLERANCE)
-        ]
+        found = self._reachable.get(id(self.stance))
+        if found is None:
+            stance_poly = horizontal_vertices(self.stance)
+            found = self._reachable[id(self.stance)] = [
+                c
+                for c in self.candidates
+                if c is not self.stance
+                and not polygons_overlap(stance_poly, horizontal_vertices(c), OVERLAP_TOLERANCE)
+            ]
+        return list(found)
 
     # The control cycle ----------------------------------------------------------------------------
 
@@ -341,7 +346,10 @@ class StepStabilizer(Controller):
 
     def _plan(self, footholds: list[Contact], com: Any, comd: Any, min_step_time: float) -> StepPlan:
         data = self._data._replace(min_step_time=min_step_time)
-        pairs = landing_pairs(self.stance, footholds, "candidates")
+        key = (id(self.stance), *map(id, footholds))
+        pairs = self._pairs.get(key)
+        if pairs is None:  # validated once per (stance, footholds): contacts are immutable
+            pairs = self._pairs[key] = landing_pairs(self.stance, footholds, "candidates")
         plan = plan_pairs(
             self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True
         )
