@@ -77,11 +77,14 @@ def switch_time(phi, s, beta: float) -> tuple[float, float]:
 SCAN_POINTS = 24
 """Samples of omega_i of the latest-step search before its golden-section refinement."""
 
-GOLDEN_ITERATIONS = 40
-"""Golden-section iterations of the latest-step search (bracket shrunk by 0.618^40 ~ 4e-9)."""
+GOLDEN_ITERATIONS = 32
+"""Golden-section iterations of the latest-step search (bracket shrunk by 0.618^32 ~ 2e-7)."""
 
 BETA_ITERATIONS = 24
 r"""Golden-section iterations over :math:`\beta` at each :math:`\omega_i` (step down only)."""
+
+SOFTEN_BISECTIONS = 36
+"""Bisection steps of the softening of the lowest segments (share to 1e-10 of a segment)."""
 
 ROOT_TOLERANCE = 1e-13
 """|h - h_target| [s] accepted by the root of each profile family."""
@@ -218,7 +221,7 @@ def _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi):
     _bottom_profile(lo, hi, a, stiff, u_hi, phi)
     if _residual(phi, delta, zg, zdg, target) < 0.0:
         return
-    for _ in range(60):
+    for _ in range(SOFTEN_BISECTIONS):
         u = 0.5 * (u_lo + u_hi)
         _bottom_profile(lo, hi, a, stiff, u, phi)
         if _residual(phi, delta, zg, zdg, target) < 0.0:
