@@ -1,0 +1,49 @@
+"""Stepping figures and animation: a run with a support switch, a foothold map."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import vhip
+from vhip.stepping.maps import FootholdGrid, foothold_map
+
+pytest.importorskip("matplotlib")
+pytestmark = pytest.mark.integration
+
+KW = {"target_height": 0.8, "lambda_min": 0.981, "lambda_max": 19.62}
+
+
+def stepping_run():
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.45, 0.1, 0], half_sizes=(0.12, 0.06))
+    controller = vhip.StepStabilizer(stance, [target], min_step_time=0.3, **KW)
+    return stance, vhip.simulate(controller, [0, 0, 0.8], [0.9, 0.1, 0], duration=2.0)
+
+
+def test_step_figure_and_animation(tmp_path):
+    from vhip.viz.step_plots import animate_step_run, save_step_figure, touchdowns
+
+    _, result = stepping_run()
+    assert len(touchdowns(result)) == 1
+    png = save_step_figure(result, tmp_path / "run.png")
+    gif = animate_step_run(result, tmp_path / "run.gif", fps=10, progress=False, max_frames=4, dpi=40)
+    assert (tmp_path / "run.png").stat().st_size > 10_000 and png.endswith(".png")
+    assert (tmp_path / "run.gif").stat().st_size > 1_000 and gif.endswith(".gif")
+
+
+def test_foothold_map_array_and_figure(tmp_path):
+    from vhip.viz.step_plots import save_foothold_map
+
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    grid = FootholdGrid(x=np.linspace(-0.6, 0.8, 29), y=np.linspace(-0.4, 0.4, 17))
+    fmap = foothold_map(stance, grid, [0, 0, 0.8], [1.2, 0, 0], **KW)
+    assert fmap.capturable.shape == grid.shape == (17, 29)
+    assert fmap.capturable.any() and not fmap.capturable[:, grid.x < 0].any()
+    # the map agrees with the single verdict at a capturable and an overlapping foothold
+    i, j = np.argwhere(fmap.capturable)[0]
+    target = grid.template([grid.x[j], grid.y[i], 0.0])
+    assert vhip.one_step_capturable(stance, target, [0, 0, 0.8], [1.2, 0, 0], **KW)
+    assert (fmap.codes[:, np.abs(grid.x) < 0.2] == -100).any()
+    save_foothold_map(fmap, stance, tmp_path / "map.png")
+    assert (tmp_path / "map.png").stat().st_size > 5_000
