@@ -311,6 +311,7 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
                     T,
                     200,
                     True,
+                    0.0,
                     buffer,
                 ),
                 repeat if T == 0.0 else repeat // 4,

@@ -52,7 +52,7 @@ from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
 from .capturable import codes_for, landing_pairs, setup
 from .model import OVERLAP_TOLERANCE, check_stance, horizontal_vertices, polygons_overlap
-from .plan import CRITERIA, StepPlan, candidate_contacts, plan_pairs
+from .plan import CRITERIA, StepPlan, StepStatus, candidate_contacts, plan_pairs
 from .verdict import FLAT_TOLERANCE
 
 COP_TOLERANCE = 1e-9
@@ -180,6 +180,7 @@ class StepStabilizer(Controller):
         self.plan_times: list[float] = []  # wall time [s] of every step plan (all candidates)
         self._next = 0  # index of the next contact of a sequence
         self._landed = False
+        self._warm_omega = 0.0
 
     @property
     def min_step_time(self) -> float:
@@ -350,9 +351,13 @@ class StepStabilizer(Controller):
         pairs = self._pairs.get(key)
         if pairs is None:  # validated once per (stance, footholds): contacts are immutable
             pairs = self._pairs[key] = landing_pairs(self.stance, footholds, "candidates")
+        warm = self._warm_omega if len(footholds) == 1 and footholds[0] is self.target else 0.0
         plan = plan_pairs(
-            self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True
-        )
+            self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True,
+            warm_omega=warm,
+        )  # fmt: skip
+        # a binding swing-time limit: the next cycle refines the latest step from this omega_i
+        self._warm_omega = plan.omega_i if plan.status is StepStatus.FEASIBLE else 0.0
         self.last_plan = plan
         self.plan_times.append(plan.solve_time)
         return plan

@@ -249,10 +249,12 @@ def plan_pairs(
     criterion: str = "cost",
     max_iterations: int = MAX_ITERATIONS,
     latest_when_binding: bool = False,
+    warm_omega: float = 0.0,
 ) -> StepPlan:
     """:func:`plan_step` on validated data (the controller's entry point).
 
-    ``latest_when_binding``: with a binding swing-time limit, follow the latest-step profile (most margin).
+    ``latest_when_binding``: with a binding swing-time limit, follow the latest-step profile (most margin);
+    ``warm_omega``: start that search from this omega_i [s^-1] (0: a full search).
     """
     ensure_compiled()
     start = time.perf_counter()
@@ -277,6 +279,7 @@ def plan_pairs(
                 data.min_step_time,
                 max_iterations,
                 latest_when_binding,
+                warm_omega,
                 out,
             )
         )

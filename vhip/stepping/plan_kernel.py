@@ -43,7 +43,7 @@ from ..problem.status import Code
 from ..solvers.dedicated.kernel import check_rows, optimize_rows, workspace
 from .core import alpha_rows, beta_range, prepare_rows, state_of
 from .model import MAX_VERTICES
-from .timing import latest_step, root_between, switch_time
+from .timing import latest_step, latest_step_from, root_between, switch_time
 from .verdict import FLAT_TOLERANCE, SWING_TIME_TOO_LONG, alpha_search, hull_omega_range
 
 ALPHA_SCAN = 12
@@ -135,7 +135,9 @@ def _blend_time(tau, phi_a, phi_b, st, rows, nv, lim, grid, lo, hi, work):
 
 
 @jit
-def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter, latest_when_binding, out):
+def plan_pair(
+    com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter, latest_when_binding, warm_omega, out
+):
     """Plan one step from the stance polygon ``verts`` to ``pairs[0]`` (module docstring).
 
     Args:
@@ -148,6 +150,8 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
         max_iter: Newton iteration cap.
         latest_when_binding: With a binding swing-time limit, follow the latest-step profile itself
             (the most time margin: the controller's choice) rather than the cheapest blend that meets it.
+        warm_omega: With a binding limit, first refine the latest step from this omega_i [s^-1]
+            (the previous cycle's; 0: none) and run the full search only if that falls short.
         out: Output of 2 N + 1 values: ``phi`` then ``lambdas`` (zeros when not found).
 
     Returns:
@@ -330,9 +334,12 @@ def plan_pair(com, comd, verts, nv, pairs, limits, grid, min_step_time, max_iter
     else:
         # swing-time limit binding: latest-step profile, then the first blend that reaches T
         best = np.empty(n + 1)
-        t_max, _, _ = latest_step(
-            rows, nv, st, lim, grid, max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap), best
-        )
+        range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
+        t_max = -1.0
+        if warm_omega > 0.0:
+            t_max, _, _ = latest_step_from(rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best)
+        if t_max < min_step_time:
+            t_max, _, _ = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best)
         if t_max < min_step_time:
             return _fail(SWING_TIME_TOO_LONG, t_max)
         work = np.empty((5, n + 1))
@@ -442,6 +449,7 @@ def _warmup() -> None:
             step,
             200,
             False,
+            3.5 if step > 0.0 else 0.0,
             out,
         )
 

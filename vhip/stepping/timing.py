@@ -792,6 +792,25 @@ def refine(rows, nv, st, limits, grid, w_lo, w_hi, omega, t_best, best):
     return t_best, omega, best_beta
 
 
+@jit
+def latest_step_from(rows, nv, st, limits, grid, w_lo, w_hi, omega0, best):
+    """Latest step time by local refinement from ``omega0`` only (a warm start; no scan).
+
+    A lower bound of :func:`latest_step` (same families and refinement, one start); the
+    controller uses it from the previous cycle's :math:`\\omega_i` and falls back to the full
+    search when it does not reach the swing time left. Returns ``(t_latest, omega_i, beta)``.
+    """
+    n = grid.shape[1] - 1
+    lo = np.empty(n + 1)
+    hi = np.empty(n + 1)
+    work = np.empty((6, n + 1))
+    omega0 = min(max(omega0, w_lo), w_hi)
+    t0, beta0 = latest_at_omega(omega0, rows, nv, st, limits, grid, lo, hi, work, best)
+    if t0 < 0.0 or st[6] < 0.0:
+        return t0, omega0, beta0
+    return refine(rows, nv, st, limits, grid, w_lo, w_hi, omega0, t0, best)
+
+
 @warmup("step time (Appendix B)")
 def _warmup() -> None:
     s = np.arange(11) / 10.0
