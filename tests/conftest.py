@@ -13,14 +13,15 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))  # tests/helpers.py
 
 
 def pytest_sessionstart(session: pytest.Session) -> None:
-    """Compile (or load) vhip's kernels before the first test, saying so: a cold cache takes ~20 s."""
+    """Compile (or load) vhip's kernels before the first test, saying so (a cold cache takes minutes)."""
     from vhip import _jit
 
     reporter = session.config.pluginmanager.get_plugin("terminalreporter")
     start = time.perf_counter()
     if reporter is not None:
         reporter.write_line(
-            f"vhip: loading or compiling kernels (cache: {_jit.cache_dir()}; a cold cache takes ~20 s)"
+            f"vhip: loading or compiling kernels (cache: {_jit.cache_dir()}; "
+            "a cold cache takes 1-2 min on two cores)"
         )
     _jit.precompile()
     if reporter is not None:

@@ -1,8 +1,9 @@
 """Compiled kernels: one decorator, a compile cache that works from any install, and precompilation.
 
 vhip's kernels are compiled by numba on first use and cached on disk, so that
-only the first process on a machine pays the compilation (about 15-30 s on
-two cores). Where the cache lives:
+only the first process on a machine pays the compilation (on two cores about
+20-40 s for the core kernels, 40-60 s more for the stepping ones, compiled
+only when stepping is first used). Where the cache lives:
 
 1. ``NUMBA_CACHE_DIR`` when set (numba's own setting; set it to move the cache);
 2. otherwise next to the installed sources (``vhip/**/__pycache__``), or
@@ -15,8 +16,8 @@ two cores). Where the cache lives:
 
 :func:`precompile` (``vhip precompile`` on the command line, for instance at
 container build time) compiles every kernel up front. Otherwise the first
-call that needs a kernel logs one line (logger ``"vhip"``) saying it is
-compiling, then compiles them all.
+call that needs a group of kernels logs one line (logger ``"vhip"``) saying
+it is compiling them, then compiles the whole group.
 """
 
 from __future__ import annotations
@@ -38,29 +39,38 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 LOGGER = logging.getLogger("vhip")
 
-#: Modules holding compiled kernels; each registers warm-up calls with :func:`warmup`.
-KERNEL_MODULES = (
-    "vhip.model.pendulum",
-    "vhip.model.frame",
-    "vhip.problem.boundedness",
-    "vhip.problem.polytope",
-    "vhip.problem.timing",
-    "vhip.solvers.dedicated.kernel",
-    "vhip.solvers.dedicated.cycle3d",
-    "vhip.solvers.dedicated.batch",
-    "vhip.stepping.model",
-    "vhip.stepping.core",
-    "vhip.stepping.timing",
-    "vhip.stepping.verdict",
-    "vhip.stepping.plan_kernel",
-)
+#: Compiled kernels in groups compiled together; each module registers warm-up calls with
+#: :func:`warmup`. ``core`` (the capture problem, stabilizers, batch) is compiled on first use of
+#: any kernel; ``stepping`` (one-step capture) on first use of :mod:`vhip.stepping`, after ``core``.
+KERNEL_GROUPS: dict[str, tuple[str, ...]] = {
+    "core": (
+        "vhip.model.pendulum",
+        "vhip.model.frame",
+        "vhip.problem.boundedness",
+        "vhip.problem.polytope",
+        "vhip.problem.timing",
+        "vhip.solvers.dedicated.kernel",
+        "vhip.solvers.dedicated.cycle3d",
+        "vhip.solvers.dedicated.batch",
+    ),
+    "stepping": (
+        "vhip.stepping.model",
+        "vhip.stepping.core",
+        "vhip.stepping.timing",
+        "vhip.stepping.verdict",
+        "vhip.stepping.plan_kernel",
+    ),
+}
 
-#: Typical first compilation on a 2-core machine [s] (measured by ``vhip precompile``).
-TYPICAL_COMPILE_SECONDS = "15-30"
+#: Every module holding compiled kernels.
+KERNEL_MODULES = tuple(name for names in KERNEL_GROUPS.values() for name in names)
 
-_WARMUPS: list[tuple[str, Callable[[], None]]] = []
+#: Typical first compilation on a 2-core machine [s] per group (measured by ``vhip precompile``).
+TYPICAL_COMPILE_SECONDS = {"core": "20-40", "stepping": "40-60"}
+
+_WARMUPS: list[tuple[str, str, Callable[[], None]]] = []  # (module, label, function)
 _lock = threading.RLock()
-_state: dict[str, Any] = {"cache": None, "compiled": False, "compiling": False, "fallback_dir": None}
+_state: dict[str, Any] = {"cache": None, "compiled": set(), "compiling": set(), "fallback_dir": None}
 
 
 def _fallback_cache_dir() -> str | None:
@@ -132,23 +142,34 @@ def warmup(label: str) -> Callable[[Callable[[], None]], Callable[[], None]]:
     """Register a function that calls a module's kernels once, on tiny inputs, to compile them."""
 
     def register(function: Callable[[], None]) -> Callable[[], None]:
-        _WARMUPS.append((label, function))
+        _WARMUPS.append((function.__module__, label, function))
         return function
 
     return register
 
 
-def _marker() -> Path | None:
-    """File recording that this version's kernels were compiled into the current cache."""
+def _group_modules(group: str) -> tuple[str, ...]:
+    """The modules a group's compiled code depends on (its own and those of the groups before it)."""
+    names: list[str] = []
+    for key, modules in KERNEL_GROUPS.items():
+        names += modules
+        if key == group:
+            return tuple(names)
+    raise KeyError(group)
+
+
+def _marker(group: str) -> Path | None:
+    """File recording that this version of a group's kernels was compiled into the current cache."""
     import numba
 
     here = Path(__file__).resolve().parent
     digest = hashlib.sha1()
-    for name in KERNEL_MODULES:
+    for name in _group_modules(group):
         path = here.joinpath(*name.split(".")[1:]).with_suffix(".py")
         if path.exists():
             digest.update(path.read_bytes())
-    key = f"{numba.__version__}-py{sys.version_info[0]}{sys.version_info[1]}-{digest.hexdigest()[:12]}"
+    version = f"{numba.__version__}-py{sys.version_info[0]}{sys.version_info[1]}"
+    key = f"{group}-{version}-{digest.hexdigest()[:12]}"
     from numba import config
 
     if _state["cache"] is False:
@@ -164,82 +185,109 @@ def _marker() -> Path | None:
     return base / f"vhip-compiled-{key}"
 
 
-def precompile(progress: Callable[[str, int, int], None] | None = None) -> float:
-    """Compile (or load from the cache) every vhip kernel now.
+def precompile(
+    progress: Callable[[str, int, int], None] | None = None, groups: tuple[str, ...] | None = None
+) -> float:
+    """Compile (or load from the cache) vhip's kernels now.
 
     Args:
-        progress: Called as ``progress(label, done, total)`` after each kernel group.
+        progress: Called as ``progress(label, done, total)`` after each kernel set.
+        groups: Groups of :data:`KERNEL_GROUPS` to compile (default: all).
 
     Returns:
         The time it took [s].
     """
     start = time.perf_counter()
+    chosen = tuple(KERNEL_GROUPS) if groups is None else tuple(groups)
+    for name in (m for group in chosen for m in KERNEL_GROUPS[group]):
+        importlib.import_module(name)
+    modules = {m for group in chosen for m in KERNEL_GROUPS[group]}
+    total = sum(module in modules for module, _, _ in _WARMUPS)
+    done = [0]
+
+    def step(label: str) -> None:
+        done[0] += 1
+        if progress is not None:
+            progress(label, done[0], total)
+
+    for group in chosen:
+        _compile_group(group, step)
+    return time.perf_counter() - start
+
+
+def _compile_group(group: str, step: Callable[[str], None] | None) -> None:
     with _lock:
-        marker = _marker()
+        if group in _state["compiled"]:
+            return
+        marker = _marker(group)
         if marker is not None and not marker.exists():
             from numba import config
 
             if not config.CACHE_DIR:
-                _purge_stale_cache()
-        _state["compiling"] = True
+                _purge_stale_cache(KERNEL_GROUPS[group])
+        _state["compiling"].add(group)
         try:
-            for name in KERNEL_MODULES:
+            for name in KERNEL_GROUPS[group]:
                 importlib.import_module(name)
-            total = len(_WARMUPS)
-            for done, (label, function) in enumerate(list(_WARMUPS), start=1):
-                function()
-                if progress is not None:
-                    progress(label, done, total)
+            for module, label, function in list(_WARMUPS):
+                if module in KERNEL_GROUPS[group]:
+                    function()
+                    if step is not None:
+                        step(label)
         finally:
-            _state["compiling"] = False
+            _state["compiling"].discard(group)
         if marker is not None:
             try:
                 marker.parent.mkdir(parents=True, exist_ok=True)
                 marker.touch()
             except OSError:
                 pass
-        _state["compiled"] = True
-    return time.perf_counter() - start
+        _state["compiled"].add(group)
 
 
-def ensure_compiled() -> None:
-    """Compile every kernel on first use in a process, saying so once if it was not cached yet."""
-    if _state["compiled"] or _state["compiling"]:
+def ensure_compiled(group: str = "core") -> None:
+    """Compile a group's kernels (and those before it) on first use, saying so once if not cached yet."""
+    if group in _state["compiled"] or group in _state["compiling"]:
         return
     with _lock:
-        if _state["compiled"] or _state["compiling"]:
-            return
-        _compile_once()
+        for key in _group_modules_keys(group):
+            if key in _state["compiled"] or key in _state["compiling"]:
+                continue
+            marker = _marker(key)
+            if marker is None or not marker.exists():
+                LOGGER.warning(
+                    "vhip: compiling the %s kernels for this machine (once; usually %s s). "
+                    "Cache: %s. `vhip precompile` does this ahead of time.",
+                    key,
+                    TYPICAL_COMPILE_SECONDS[key],
+                    cache_dir(),
+                )
+            _compile_group(key, None)
 
 
-def _purge_stale_cache() -> None:
-    """Remove vhip's compiled files from an in-tree cache when the kernel sources changed.
+def _group_modules_keys(group: str) -> list[str]:
+    keys = list(KERNEL_GROUPS)
+    return keys[: keys.index(group) + 1]
+
+
+def _purge_stale_cache(modules: tuple[str, ...]) -> None:
+    """Remove the compiled files of ``modules`` from an in-tree cache when their sources changed.
 
     numba invalidates a cached function when its own file changes, not when a
-    kernel it calls (and inlines) does; the marker's key hashes every kernel
-    module, so a missing marker means the cached code may be stale.
+    kernel it calls (and inlines) does; the marker's key hashes every module a
+    group depends on, so a missing marker means the group's cached code may be
+    stale.
     """
     here = Path(__file__).resolve().parent
     if not os.access(here, os.W_OK):
         return
-    for path in here.rglob("__pycache__/*.nb[ic]"):
-        try:
-            path.unlink()
-        except OSError:
-            pass
-
-
-def _compile_once() -> None:
-    marker = _marker()
-    if marker is None or not marker.exists():
-        where = cache_dir()
-        LOGGER.warning(
-            "vhip: compiling the solver kernels for this machine (once; usually %s s). "
-            "Cache: %s. `vhip precompile` does this ahead of time.",
-            TYPICAL_COMPILE_SECONDS,
-            where,
-        )
-    precompile()
+    for name in modules:
+        path = here.joinpath(*name.split(".")[1:])
+        for cached in path.parent.glob(f"__pycache__/{path.name}.*.nb[ic]"):
+            try:
+                cached.unlink()
+            except OSError:
+                pass
 
 
 __all__ = ["cache_dir", "ensure_compiled", "jit", "precompile", "warmup"]

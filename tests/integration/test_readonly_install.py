@@ -87,7 +87,7 @@ def test_readonly_install_keeps_its_cache_in_the_temp_directory(readonly_site):
     proc = _run_readonly(root, site, home, tmpdir, tmp_readonly=False)
     assert proc.returncode == 0, proc.stderr
     assert "status optimal" in proc.stdout or "status feasible" in proc.stdout, proc.stdout
-    assert "compiling the solver kernels" in proc.stderr  # said once, with where the cache goes
+    assert "compiling the core kernels" in proc.stderr  # said once, with where the cache goes
     cache = next(tmpdir.glob("vhip-numba-cache-*"))
     assert f"cache {cache}" in proc.stdout
     assert list(cache.rglob("*.nbi")), "no compiled kernels were cached"

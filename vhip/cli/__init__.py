@@ -1,4 +1,4 @@
-"""Layer 8, the command line: ``vhip simulate | plan | compare | bench | humanoid | precompile``.
+"""Layer 8, the command line: ``vhip simulate | plan | compare | bench | step | humanoid | precompile``.
 
 Bad options or values print one line ``vhip: error: ...`` and exit with
 status 2 before any work, never a traceback. ``python -m vhip`` works too.
@@ -12,7 +12,7 @@ from types import ModuleType
 
 from .._version import __version__
 from ..exceptions import VHIPError
-from . import bench, compare, humanoid, plan, precompile, simulate
+from . import bench, compare, humanoid, plan, precompile, simulate, step
 from ._common import HelpFormatter, Parser
 
 #: subcommand -> (module, one-line help)
@@ -22,11 +22,8 @@ COMMANDS: dict[str, tuple[ModuleType, str]] = {
     "compare": (compare, "what height variation buys: vhip against peer controllers"),
     "bench": (bench, "solver benchmark on the paper's Section V protocol"),
     "humanoid": (humanoid, "JVRC-1 push recovery: whole-body IK or MuJoCo physics (extra 'humanoid')"),
+    "step": (step, "take a step when balance in place is impossible"),
     "precompile": (precompile, "compile the kernels now (for instance at container build time)"),
-    "step": (
-        __import__("vhip.cli.step", fromlist=["run"]),
-        "take a step when balance in place is impossible",
-    ),
 }
 
 

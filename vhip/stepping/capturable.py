@@ -169,7 +169,7 @@ def codes_for(
     data: StepSetup,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
     """:func:`one_step_codes` on validated data (the compiled batch)."""
-    ensure_compiled()
+    ensure_compiled("stepping")
     verts = horizontal_vertices(stance)
     codes = np.empty((len(coms), len(pairs)), np.int64)
     latest = np.empty((len(coms), len(pairs)))

@@ -150,7 +150,7 @@ def foothold_map(
     # Eq. (7) for every landing point at once (vhip.model.frame.height_above_surface, vectorised)
     pairs["height_change"] = (points - stance.position) @ stance.normal / stance.normal[2]
     pairs.setflags(write=False)
-    ensure_compiled()
+    ensure_compiled("stepping")
     verts = horizontal_vertices(stance)
     codes = np.empty((1, len(points)), np.int64)
     latest = np.empty((1, len(points)))

@@ -256,7 +256,7 @@ def plan_pairs(
     ``latest_when_binding``: with a binding swing-time limit, follow the latest-step profile (most margin);
     ``warm_omega``: start that search from this omega_i [s^-1] (0: a full search).
     """
-    ensure_compiled()
+    ensure_compiled("stepping")
     start = time.perf_counter()
     verts = horizontal_vertices(stance)
     limits = data.limits

@@ -97,7 +97,9 @@ def _solve_alpha(rows, nv, st, alpha, lim, grid, lo, hi, ws, iws, phi, lambdas, 
     if code != Code.FEASIBLE_VERDICT.value:
         return code, 0, math.inf, 0.0
     empty = np.empty(0)
-    code, it, cost, omega, _ = optimize_rows(grid, lo, hi, zg, zdg, empty, max_iter, phi, lambdas, ws, iws)
+    code, it, cost, omega, _ = optimize_rows(
+        grid, lo, hi, lim.lambda_min, lim.lambda_max, zg, zdg, empty, max_iter, phi, lambdas, ws, iws
+    )
     if code != Code.OPTIMAL.value and code != Code.FEASIBLE.value:
         return code, it, math.inf, 0.0
     return code, it, cost, omega
@@ -194,7 +196,19 @@ def plan_pair(
             return _fail(code, -1.0)
         empty = np.empty(0)
         code, iters, cost, omega, _ = optimize_rows(
-            grid, lo, hi, zbar / g, zbar_d / g, empty, max_iter, phi, lambdas, ws, iws
+            grid,
+            lo,
+            hi,
+            lim.lambda_min,
+            lim.lambda_max,
+            zbar / g,
+            zbar_d / g,
+            empty,
+            max_iter,
+            phi,
+            lambdas,
+            ws,
+            iws,
         )
         if code != Code.OPTIMAL.value and code != Code.FEASIBLE.value:
             return _fail(code, -1.0)
