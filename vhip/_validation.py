@@ -198,3 +198,176 @@ __all__ = [
     "vector",
     "vector3",
 ]
+
+
+# --- output paths and figure options ---
+#
+# Output files (figures, videos, JSON and Markdown) raise RenderError, never
+# ProblemError: a bad output is a file that cannot be written, whatever the
+# format. Render options (fps, dpi, sizes...) raise RenderError too.
+
+
+def output_path(option: str, value: Any, suffixes: Iterable[str] | None = None) -> str:
+    """An output file path, checked for real before any work; returns it as a ``str``.
+
+    Accepted: a ``str`` or an ``os.PathLike`` whose ``__fspath__`` gives a
+    ``str``. Rejected: anything else (``None``, numbers, booleans, ``bytes``;
+    an integer is never taken as a file descriptor), an empty path, a NUL
+    character, a suffix not in ``suffixes`` (compared in lower case), a path
+    that names a folder (``x.png/`` or an existing folder ``x.png``), a
+    missing folder, and a file that cannot be opened for writing (a name too
+    long, no permission, a read-only or virtual file system such as
+    ``/proc``, even as root). The check opens the file for appending
+    (created if absent, never truncated) and removes it again if it did not
+    exist before.
+
+    Args:
+        option: Name of the option or argument, shown in the error.
+        value: The path.
+        suffixes: Allowed suffixes with their dot (``(".png", ".pdf")``), or None for any.
+
+    Raises:
+        RenderError: Naming the option, the path and what is wrong.
+    """
+    import os
+
+    from .exceptions import RenderError
+
+    if isinstance(value, str):
+        text = value
+    elif isinstance(value, os.PathLike):
+        try:
+            text = os.fspath(value)
+        except Exception as exc:  # a user-defined __fspath__ that fails
+            raise RenderError(f"{option}={value!r:.120}: not a usable path ({exc})") from None
+        if not isinstance(text, str):
+            raise RenderError(f"{option}={value!r:.120}: must be a text path, not {type(text).__name__}")
+    else:
+        kind = type(value).__name__
+        number = isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+        extra = " (an integer is not taken as a file descriptor)" if number else ""
+        raise RenderError(
+            f"{option}={value!r:.120}: must be a file path (str or os.PathLike), not {kind}{extra}"
+        )
+    if not text:
+        raise RenderError(f"{option} {text!r}: the path is empty")
+    if "\x00" in text:
+        raise RenderError(f"{option} {text!r:.120}: the path contains a NUL character")
+    seps = tuple(s for s in (os.sep, os.altsep) if s)
+    name = os.path.basename(text)
+    if text.endswith(seps) or name in ("", ".", ".."):
+        raise RenderError(f"{option} {text!r:.120}: names a folder, not a file")
+    if suffixes is not None:
+        allowed = tuple(suffixes)
+        if os.path.splitext(name)[1].lower() not in allowed:
+            raise RenderError(f"{option} {text!r:.120}: must end with one of {', '.join(allowed)}")
+    if os.path.isdir(text):
+        raise RenderError(f"{option} {text!r:.120}: is an existing folder, not a file")
+    folder = os.path.dirname(os.path.abspath(text))
+    if not os.path.isdir(folder):
+        raise RenderError(f"{option} {text!r:.120}: folder {folder!r:.120} does not exist")
+    existed = os.path.lexists(text)
+    flags = (
+        os.O_WRONLY | os.O_APPEND | os.O_CREAT | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_CLOEXEC", 0)
+    )
+    try:
+        handle = os.open(text, flags, 0o666)
+    except OSError as exc:
+        raise RenderError(f"{option} {text!r:.120}: cannot be written ({exc.strerror or exc})") from None
+    os.close(handle)
+    if not existed:
+        try:
+            os.remove(text)
+        except OSError:
+            pass
+    return text
+
+
+def output_folder(option: str, value: Any) -> str:
+    """An output folder (created if needed) where files can be written; returns it as a ``str``.
+
+    The same type rules as :func:`output_path`; the folder is created with
+    its parents, then a probe file is created in it and removed.
+
+    Raises:
+        RenderError: Naming the option, the folder and what is wrong.
+    """
+    import os
+    import tempfile
+
+    from .exceptions import RenderError
+
+    if isinstance(value, os.PathLike) and not isinstance(value, str):
+        try:
+            value = os.fspath(value)
+        except Exception as exc:
+            raise RenderError(f"{option}={value!r:.120}: not a usable path ({exc})") from None
+    if not isinstance(value, str):
+        kind = type(value).__name__
+        raise RenderError(f"{option}={value!r:.120}: must be a folder path (str or os.PathLike), not {kind}")
+    if not value:
+        raise RenderError(f"{option} {value!r}: the path is empty")
+    if "\x00" in value:
+        raise RenderError(f"{option} {value!r:.120}: the path contains a NUL character")
+    try:
+        os.makedirs(value, exist_ok=True)
+        with tempfile.TemporaryFile(dir=value):
+            pass
+    except OSError as exc:
+        raise RenderError(
+            f"{option} {value!r:.120}: cannot write in this folder ({exc.strerror or exc})"
+        ) from None
+    return value
+
+
+def render_real(
+    option: str, value: Any, low: float, high: float, *, strict_low: bool = False, unit: str = ""
+) -> float:
+    """A finite real render option within ``[low, high]`` (``(low, high]`` with ``strict_low``).
+
+    NumPy scalars and 0-d arrays are accepted; booleans, strings and
+    anything else are not.
+
+    Raises:
+        RenderError: Naming the option, the value and the bounds.
+    """
+    from .exceptions import RenderError
+
+    try:
+        return real(option, value, low=low, high=high, strict_low=strict_low, unit=unit)
+    except ProblemError as exc:
+        raise RenderError(str(exc)) from None
+    except (OverflowError, TypeError, ValueError):  # integers beyond the float range, odd NumPy types
+        bounds = f"{'(' if strict_low else '['}{low:g}, {high:g}]"
+        raise RenderError(f"{option}={value!r:.120}: must be a real number in {bounds}") from None
+
+
+def render_integer(option: str, value: Any, low: int, high: int, *, why: str = "") -> int:
+    """An integer render option within ``[low, high]`` (no booleans, floats or strings).
+
+    Raises:
+        RenderError: Naming the option, the value and the bounds.
+    """
+    from .exceptions import RenderError
+
+    try:
+        return integer(option, value, low=low, high=high, why=why)
+    except ProblemError as exc:
+        raise RenderError(str(exc)) from None
+
+
+def render_flag(option: str, value: Any) -> bool:
+    """``True`` or ``False`` (NumPy booleans accepted) as a render option.
+
+    Raises:
+        RenderError: Anything else (``"no"``, ``0``, ``None``...).
+    """
+    from .exceptions import RenderError
+
+    try:
+        return boolean(option, value)
+    except ProblemError as exc:
+        raise RenderError(str(exc)) from None
+
+
+__all__ += ["output_folder", "output_path", "render_flag", "render_integer", "render_real"]

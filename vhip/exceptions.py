@@ -14,7 +14,7 @@ solution, the extra to install.
     +-- SolverNotFound      unknown or uninstalled backend (also a LookupError)
     +-- MissingDependency   an optional dependency is missing (also an ImportError)
     +-- PlanError           a plan cannot be built (no solution, bad time grid...)
-    +-- RenderError         a figure, animation or video cannot be written
+    +-- RenderError         an output file (figure, video, JSON...) cannot be written
     +-- HumanoidError       the humanoid demos (IK or physics) failed
 """
 
@@ -121,7 +121,12 @@ class PlanError(VHIPError, ValueError):
 
 
 class RenderError(VHIPError, RuntimeError):
-    """A figure, an animation or a video cannot be written (bad path, bad format, encoder error)."""
+    """An output file cannot be written: a figure, an animation, a video, JSON or Markdown.
+
+    Raised for a bad path (not a ``str`` / ``os.PathLike``, empty, a folder,
+    unwritable...), a bad format or render option (fps, dpi, size...) and
+    encoder errors; input faults are caught before any long work.
+    """
 
 
 class HumanoidError(VHIPError):

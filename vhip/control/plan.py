@@ -51,11 +51,18 @@ against fine zero-order-hold substeps of :func:`vhip.integrate`). The plan
 switches :math:`\lambda` exactly at the switch times. In 2D the CoP is
 constant and only :func:`vhip.integrate` is used.
 
+After the last switch :math:`t_1` the plan is a single segment (constant
+:math:`\lambda_0`, CoP decaying exponentially to :math:`\mathbf{r}_f`), whose
+response is evaluated in closed form at every requested time
+(:func:`_after_last_switch`), so the cost does not grow with the horizon.
+Grids hold at most :data:`MAX_SAMPLES` times within ``[0, MAX_HORIZON]``.
+
 The open-loop plan is unstable after the last switch: an error
 :math:`\epsilon` at time :math:`t` grows like :math:`\epsilon e^{\omega_f t}`.
 The solver satisfies the boundedness condition (44) to its tolerance, so a
 plan drifts off its rest point after a few seconds past the last switch;
-plot it over a horizon of :math:`t_1` plus 1-3 s.
+plot it over a horizon of :math:`t_1` plus 1-3 s. A plan whose CoM leaves the
+float range (hundreds of seconds past :math:`t_1`) raises a :class:`~vhip.PlanError`.
 
 Convergent manifold at :math:`s = s_1`
 --------------------------------------
@@ -108,9 +115,18 @@ from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked as integrate
 from ..problem.solution import CaptureSolution
+from .controls import Controls
+from .stabilizer import StabilizerBase
 
 MAX_STEP = 0.02
 """Longest interval [s] over which the CoP response is computed by one quadrature."""
+
+MAX_HORIZON = 600.0
+"""Latest time [s] of a plan's grid. The open-loop plan diverges after its last switch (module
+docstring): a few seconds past it, it is meaningless; far beyond, it leaves the float range."""
+
+MAX_SAMPLES = 100_000
+"""Most times in a plan's grid."""
 
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(16)
 
@@ -162,14 +178,25 @@ class Plan:
 
 
 def _time_grid(times: ArrayLike) -> NDArray[np.float64]:
+    """The time grid [s] as a float64 vector: 1 to MAX_SAMPLES times in [0, MAX_HORIZON], non-decreasing."""
+    size = np.size(times) if isinstance(times, np.ndarray) else None
+    if size is not None and size > MAX_SAMPLES:  # before any copy of a huge array
+        raise PlanError(f"times: {size} samples, more than MAX_SAMPLES = {MAX_SAMPLES}")
     try:
         t = check.real_array("times", times).reshape(-1)
     except ProblemError as exc:
         raise PlanError(str(exc)) from None
     if t.size == 0:
         raise PlanError("times: need at least one time")
+    if t.size > MAX_SAMPLES:
+        raise PlanError(f"times: {t.size} samples, more than MAX_SAMPLES = {MAX_SAMPLES}")
     if not np.all(np.isfinite(t)) or np.any(t < 0.0):
         raise PlanError("times: must be finite and >= 0 [s]")
+    if np.any(t > MAX_HORIZON):
+        raise PlanError(
+            f"times: {float(np.max(t)):g} s is beyond MAX_HORIZON = {MAX_HORIZON:g} s (the open-loop "
+            "plan diverges after its last switch: plot a few seconds past it)"
+        )
     if np.any(np.diff(t) < 0.0):
         raise PlanError("times: must be non-decreasing")
     return t
@@ -256,19 +283,30 @@ def plan_trajectory(
         round-off) and for the convergent-manifold conditions it satisfies.
 
     Raises:
-        PlanError: Bad grid or bad gain.
+        PlanError: ``controls`` not a :class:`~vhip.control.Controls`, ``contact``
+            not a :class:`~vhip.Contact`, a bad gain, a bad grid (more than
+            :data:`MAX_SAMPLES` times, or beyond :data:`MAX_HORIZON`), or a
+            plan that leaves the float range (it diverges after its last switch).
+        ProblemError: A gravity that is not a finite number > 0.
+        StateError: ``com`` or ``comd`` not a finite 3-vector.
     """
+    if not isinstance(controls, Controls):
+        raise PlanError(
+            f"controls={controls!r:.80}: must be vhip.control.Controls (a stabilizer's compute output)"
+        )
+    if contact is not None and not isinstance(contact, Contact):
+        raise PlanError(f"contact={contact!r:.80}: must be a vhip.Contact or None")
     c0 = check.vector3("com", com)
     v0 = check.vector3("comd", comd)
     grid = _time_grid(times)
     gravity = check.positive("gravity", gravity, unit="m s^-2")
-    cop_i = np.asarray(controls.cop, dtype=float)  # type: ignore[attr-defined]
-    frame = np.asarray(controls.frame, dtype=float)  # type: ignore[attr-defined]
-    solution: CaptureSolution | None = controls.solution  # type: ignore[attr-defined]
+    cop_i = np.asarray(controls.cop, dtype=float)
+    frame = np.asarray(controls.frame, dtype=float)
+    solution: CaptureSolution | None = controls.solution
     if cop_gain is None:
-        cop_gain = controls.cop_gain  # type: ignore[attr-defined]
+        cop_gain = controls.cop_gain
     if contact is None:
-        contact = controls.contact  # type: ignore[attr-defined]
+        contact = controls.contact
     if cop_gain is not None:
         cop_gain = check.real("cop_gain", cop_gain)
         if not cop_gain > 1.0:
@@ -279,10 +317,13 @@ def plan_trajectory(
     else:
         r_f = contact.position.astype(float) if contact is not None else cop_i.copy()
     if solution is None:  # rest controls: LIPM at the current height, CoP at r_f
-        lam = float(controls.lambda_i)  # type: ignore[attr-defined]
+        lam = float(controls.lambda_i)
+        if not (math.isfinite(lam) and lam > 0.0):
+            raise PlanError(f"rest controls with lambda_i = {lam!r}: need a finite stiffness > 0 [s^-2]")
         omega = math.sqrt(lam)
         n = len(grid)
-        com_plan, comd_plan = _integrate_constant(c0, v0, cop_i, lam, grid, gravity)
+        com_plan, comd_plan = _after_last_switch(c0, v0, cop_i, np.zeros(3), 0.0, lam, grid, gravity)
+        _check_finite(grid, com_plan, comd_plan)
         return Plan(
             t=grid,
             s=np.exp(-omega * grid),
@@ -311,8 +352,14 @@ def plan_trajectory(
     lambdas = solution.lambdas
     assert lambdas is not None
     nb = len(lambdas)
+    t1 = float(switches[-1])
+    head = grid[grid <= t1]  # before the last switch: segment by segment
+    tail = grid[grid > t1]  # after it: one closed-form segment (LIPM with a decaying CoP)
+    end = t1 if len(tail) else float(grid[-1])
     # breakpoints: the requested grid, the switch times, and at most MAX_STEP apart
-    marks = np.union1d(grid, switches[switches <= grid[-1]])
+    marks = np.union1d(head, switches[switches <= end])
+    if len(marks) == 0:  # no grid time before the last switch: start at 0
+        marks = np.zeros(1)
     gaps = np.diff(marks)
     pieces = [marks[:1]]
     for a, b, gap in zip(marks[:-1], marks[1:], gaps, strict=True):
@@ -342,9 +389,28 @@ def plan_trajectory(
                 v_new = v_new - lam * (weights * np.cosh(w * (b - u))) @ delta
             c, v = c_new, v_new
         com_at[i], comd_at[i] = c, v
-    idx = np.searchsorted(nodes_t, grid)
-    plan.com = com_at[idx]
-    plan.comd = comd_at[idx]
+    com_plan = np.empty((len(grid), 3))
+    comd_plan = np.empty((len(grid), 3))
+    idx = np.searchsorted(nodes_t, head)
+    com_plan[: len(head)] = com_at[idx]
+    comd_plan[: len(head)] = comd_at[idx]
+    if len(tail):
+        # state at t1 (the last node), then the closed form of _after_last_switch
+        lam0 = float(lambdas[0])
+        if moving:
+            assert cop_gain is not None
+            fraction = float(cop_fraction(solution, np.array(t1), cop_gain))
+            decay = (cop_gain - 1.0) * math.sqrt(lam0)
+            com_plan[len(head) :], comd_plan[len(head) :] = _after_last_switch(
+                com_at[-1], comd_at[-1], r_f, fraction * offset, decay, lam0, tail - t1, gravity
+            )
+        else:
+            com_plan[len(head) :], comd_plan[len(head) :] = _after_last_switch(
+                com_at[-1], comd_at[-1], cop_i, np.zeros(3), 0.0, lam0, tail - t1, gravity
+            )
+    _check_finite(grid, com_plan, comd_plan)
+    plan.com = com_plan
+    plan.comd = comd_plan
     plan.cop = np.array(cop_at(grid), dtype=float)
     plan.frame = frame
     plan.contact_point = r_f
@@ -352,19 +418,80 @@ def plan_trajectory(
     return plan
 
 
-def _integrate_constant(
-    c0: NDArray[np.float64],
-    v0: NDArray[np.float64],
-    cop: NDArray[np.float64],
+def _after_last_switch(
+    c1: NDArray[np.float64],
+    v1: NDArray[np.float64],
+    r_ref: NDArray[np.float64],
+    d: NDArray[np.float64],
+    alpha: float,
     lam: float,
-    grid: NDArray[np.float64],
+    tau: NDArray[np.float64],
     gravity: float,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    coms = np.empty((len(grid), 3))
-    comds = np.empty((len(grid), 3))
-    for i, t in enumerate(grid):
-        coms[i], comds[i] = integrate(c0, v0, cop, lam, float(t), gravity)
-    return coms, comds
+    r"""Exact CoM [m] and velocity [m/s] at times ``tau`` [s] after the last switch, in one piece.
+
+    After the last switch :math:`\lambda = \lambda_0 = w^2` is constant and the
+    CoP is :math:`\mathbf{r}_{ref} + \mathbf{d} e^{-\alpha \tau}` (3D:
+    :math:`\alpha = (k - 1) w`, :math:`\mathbf{d}` the CoP offset left at the
+    switch; 2D: :math:`\mathbf{d} = 0`). With :math:`\mathbf{x} = \mathbf{c} -
+    \mathbf{r}_{ref} + \mathbf{g} / \lambda`, :math:`\ddot{\mathbf{x}} =
+    \lambda \mathbf{x} - \lambda \mathbf{d} e^{-\alpha \tau}`, whose solution is
+
+    .. math::
+
+        \mathbf{x}(\tau) = \mathbf{P} e^{w \tau} + \mathbf{Q} e^{-w \tau}
+        + \frac{w \mathbf{d}}{2 (w + \alpha)} e^{-\alpha \tau} + \frac{w \mathbf{d}}{2} E(\tau),
+        \qquad E(\tau) = \frac{e^{-\alpha \tau} - e^{-w \tau}}{w - \alpha}
+
+    (:math:`E = \tau e^{-w \tau}` at :math:`\alpha = w`, the paper's k = 2), with
+    :math:`\mathbf{P} = (\mathbf{x}_1 + \dot{\mathbf{x}}_1 / w - w \mathbf{d} / (w + \alpha)) / 2`
+    the diverging part (zero up to round-off on a bounded plan) and
+    :math:`\mathbf{Q} = (\mathbf{x}_1 - \dot{\mathbf{x}}_1 / w) / 2`. :math:`E` is
+    evaluated with ``expm1``, so there is no cancellation near :math:`\alpha = w`.
+    The cost is one evaluation per time, whatever the horizon.
+    """
+    w = math.sqrt(lam)
+    g_vec = np.array([0.0, 0.0, -gravity])
+    x1 = c1 - r_ref + g_vec / lam
+    P = 0.5 * (x1 + v1 / w - w * d / (w + alpha))
+    Q = 0.5 * (x1 - v1 / w)
+    beta = w - alpha
+    with np.errstate(over="ignore", invalid="ignore"):
+        grow = np.exp(w * tau)
+        fall = np.exp(-w * tau)
+        decay = np.exp(-alpha * tau)
+        if beta > 0.0:  # E = e^{-alpha tau} (1 - e^{-beta tau}) / beta
+            E = -decay * np.expm1(-beta * tau) / beta
+        elif beta < 0.0:  # E = e^{-w tau} (e^{beta tau} - 1) / beta
+            E = fall * np.expm1(beta * tau) / beta
+        else:
+            E = tau * fall
+        dE = decay - w * E  # dE/dtau
+        diverging = np.where(P == 0.0, 0.0, P * grow[:, None])  # no 0 * inf
+        x = (
+            diverging
+            + Q * fall[:, None]
+            + (w * d / (2.0 * (w + alpha))) * decay[:, None]
+            + 0.5 * w * d * E[:, None]
+        )
+        xd = (
+            w * diverging
+            - w * Q * fall[:, None]
+            - (alpha * w * d / (2.0 * (w + alpha))) * decay[:, None]
+            + 0.5 * w * d * dE[:, None]
+        )
+    return x + r_ref - g_vec / lam, xd
+
+
+def _check_finite(grid: NDArray[np.float64], com: NDArray[np.float64], comd: NDArray[np.float64]) -> None:
+    """PlanError at the first time where the planned CoM leaves the float range (the plan diverges)."""
+    bad = ~(np.isfinite(com).all(axis=1) & np.isfinite(comd).all(axis=1))
+    if np.any(bad):
+        t_bad = float(grid[int(np.argmax(bad))])
+        raise PlanError(
+            f"times: the open-loop plan leaves the float range at t = {t_bad:g} s (it diverges like "
+            "exp(omega_f t) after its last switch; see vhip.control.plan): use a shorter horizon"
+        )
 
 
 def plan_stabilizer(
@@ -376,23 +503,26 @@ def plan_stabilizer(
         stabilizer: A :class:`vhip.control.Stabilizer2D` or ``Stabilizer3D``.
         com: CoM position [m] (world frame).
         comd: CoM velocity [m/s] (world frame).
-        times: Times [s] from now, non-decreasing, >= 0.
+        times: Times [s] from now, non-decreasing, >= 0, at most
+            :data:`MAX_SAMPLES` of them, within [0, :data:`MAX_HORIZON`].
 
     Returns:
         The controls and their :class:`Plan`.
 
     Raises:
+        PlanError: ``stabilizer`` is not a stabilizer, or a bad grid (checked
+            before the cycle is computed).
         vhip.NoSolutionFound: The capture problem is infeasible.
         vhip.StateError: The stabilizer cannot act on this state.
     """
-    controls = stabilizer.compute(com, comd)  # type: ignore[attr-defined]
-    plan = plan_trajectory(
-        controls,
-        com,
-        comd,
-        times,
-        gravity=stabilizer.gravity,  # type: ignore[attr-defined]
-    )
+    if not isinstance(stabilizer, StabilizerBase):
+        raise PlanError(
+            f"stabilizer={stabilizer!r:.80}: must be a vhip.Stabilizer2D or vhip.Stabilizer3D "
+            "(the peers plan nothing)"
+        )
+    _time_grid(times)  # a bad grid fails before the cycle is solved
+    controls = stabilizer.compute(com, comd)
+    plan = plan_trajectory(controls, com, comd, times, gravity=stabilizer.gravity)
     return controls, plan
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import warnings
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
@@ -12,6 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _validation as check
 from ..exceptions import RenderError
 from ..model.contact import Contact
 from .push import Push
@@ -333,18 +335,28 @@ class SimulationResult:
             "metrics": dict(self.metrics),
         }
 
-    def save_json(self, path: str) -> str:
-        """Write :meth:`to_dict` to a JSON file; returns the path.
+    def save_json(self, path: str | os.PathLike[str]) -> str:
+        """Write :meth:`to_dict` to a JSON file; returns the path as a ``str``.
+
+        Args:
+            path: A ``str`` or ``os.PathLike`` (any suffix). ``None``, numbers
+                (an integer is never taken as a file descriptor), ``bytes``,
+                an empty path, a NUL character, an existing folder, a missing
+                folder or a location that cannot be written are rejected
+                before anything is written (:func:`vhip._validation.output_path`).
 
         Raises:
-            RenderError: The file cannot be written.
+            RenderError: The path is not a path, or the file cannot be written
+                (output files always raise RenderError, JSON included).
         """
+        text = check.output_path("path", path)
+        data = self.to_dict()
         try:
-            with open(path, "w", encoding="utf-8") as handle:
-                json.dump(self.to_dict(), handle, indent=1)
+            with open(text, "w", encoding="utf-8") as handle:
+                json.dump(data, handle, indent=1)
         except OSError as exc:
-            raise RenderError(f"cannot write {path!r}: {exc.strerror or exc}") from None
-        return str(path)
+            raise RenderError(f"cannot write {text!r}: {exc.strerror or exc}") from None
+        return text
 
 
 __all__ = ["RunMetrics", "SimulationResult", "distance_to_rest_segment", "is_at_rest"]

@@ -77,14 +77,15 @@ def simulate(
     dt = check.positive("dt", dt, unit="s")
     duration = check.nonnegative("duration", duration, unit="s")
     limit = check.integer("max_cycles", max_cycles, low=1, high=100_000_000)
-    nb_cycles = math.floor(duration / dt + 1e-9)
-    if nb_cycles > limit:
+    ratio = duration / dt  # inf for a subnormal dt: compare before converting to an integer
+    if ratio + 1e-9 >= limit + 1:
         raise ProblemError(
             "duration",
             duration,
-            f"duration / dt = {duration:g} / {dt:g} = {nb_cycles:.3g} cycles exceeds max_cycles = {limit}: "
+            f"duration / dt = {duration:g} / {dt:g} = {ratio:.3g} cycles exceeds max_cycles = {limit}: "
             "lengthen dt, shorten the run, or raise max_cycles",
         )
+    nb_cycles = math.floor(ratio + 1e-9)
     c = check.vector3("com", com)
     v = check.vector3("comd", comd)
     rest_tolerance = check.positive("rest_tolerance", rest_tolerance, unit="m")

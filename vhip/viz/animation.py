@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _validation as check
 from .._optional import require
 from .._progress import progress as progress_bar
 from ..exceptions import RenderError
@@ -27,7 +28,14 @@ from ..model.pendulum import integrate_unchecked
 from ..simulation.result import SimulationResult
 from .run_plots import check_result, draw_polygon_3d, set_limits_3d
 from .style import COLORS
-from .video import VideoWriter, check_output
+from .video import MAX_FPS, VideoWriter, check_output
+
+MAX_FRAMES = 20_000
+"""Most frames one :func:`animate_run` renders (11 min at 30 fps): lower ``fps`` or set ``max_frames``."""
+DPI_RANGE = (10.0, 1000.0)
+"""Accepted ``dpi`` values [dots per inch]."""
+PIXEL_RANGE = (16, 8192)
+"""Accepted frame width and height [px] (``size * dpi``)."""
 
 
 def frame_states(
@@ -82,37 +90,55 @@ def animate_run(
 
     Args:
         result: A closed-loop run (from :func:`vhip.simulation.simulate`).
-        path: Output file; the extension picks the format (``.mp4`` or ``.gif``).
-        fps: Frames per second [1/s]; playback is in real (simulated) time.
-        progress: Show a progress bar (on a terminal).
-        size: Figure size [in]; pixels are ``size * dpi``.
-        dpi: Dots per inch.
-        max_frames: Render at most this many frames (from the start).
-        elev: Camera elevation [deg].
-        azim: Camera azimuth [deg].
+        path: Output file (``str`` or ``os.PathLike``); the extension picks
+            the format (``.mp4`` or ``.gif``).
+        fps: Frames per second [1/s], a real in (0, :data:`~vhip.viz.video.MAX_FPS`];
+            playback is in real (simulated) time.
+        progress: Show a progress bar (on a terminal): True or False.
+        size: Figure width and height [in], two positive numbers; pixels are
+            ``size * dpi``, each within :data:`PIXEL_RANGE`.
+        dpi: Dots per inch, within :data:`DPI_RANGE`.
+        max_frames: Render at most this many frames (from the start), an
+            integer in [1, :data:`MAX_FRAMES`], or None for the whole run.
+        elev: Camera elevation [deg], finite.
+        azim: Camera azimuth [deg], finite.
 
     Returns:
         The path written.
 
     Raises:
-        RenderError: Bad path or fps, a run with no cycle, or an encoder error.
+        RenderError: A bad path or option (naming it), a run with no cycle,
+            more than :data:`MAX_FRAMES` frames, or an encoder error.
     """
     check_result(result)
     text = check_output(path)
-    if not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
-        raise RenderError(f"fps={fps!r}: must be finite and > 0")
+    fps = check.render_real("fps", fps, 0.0, MAX_FPS, strict_low=True, unit="1/s")
+    progress = check.render_flag("progress", progress)
+    dpi = check.render_real("dpi", dpi, *DPI_RANGE)
+    size = _figure_size(size, dpi)
+    if max_frames is not None:
+        max_frames = check.render_integer(
+            "max_frames", max_frames, 1, MAX_FRAMES, why=f"at most MAX_FRAMES = {MAX_FRAMES} frames"
+        )
+    elev = check.render_real("elev", elev, -math.inf, math.inf, unit="deg")
+    azim = check.render_real("azim", azim, -math.inf, math.inf, unit="deg")
     if len(result.t) == 0:
         raise RenderError("the run has no control cycle to animate")
     count = max(1, math.floor(result.final_time * fps + 1e-9) + 1)
     if max_frames is not None:
-        count = max(1, min(count, int(max_frames)))
+        count = min(count, max_frames)
+    if count > MAX_FRAMES:
+        raise RenderError(
+            f"{count} frames ({result.final_time:g} s at fps = {fps:g}) exceeds MAX_FRAMES = {MAX_FRAMES}: "
+            "lower fps or set max_frames"
+        )
     times = np.minimum(np.arange(count) / fps, result.final_time)
     coms, cops, lambdas = frame_states(result, times)
     require("matplotlib")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    width_px, height_px = round(size[0] * dpi), round(size[1] * dpi)
+    width_px, height_px = size
     fig = Figure(figsize=(width_px / dpi, height_px / dpi), dpi=dpi)
     canvas = FigureCanvasAgg(fig)
     ax: Any = fig.add_subplot(projection="3d")
@@ -150,4 +176,21 @@ def animate_run(
     return text
 
 
-__all__ = ["animate_run", "frame_states"]
+def _figure_size(size: Any, dpi: float) -> tuple[int, int]:
+    """Frame width and height [px] of ``size`` [in] at ``dpi``, checked against :data:`PIXEL_RANGE`."""
+    if isinstance(size, (str, bytes)) or not hasattr(size, "__len__") or len(size) != 2:
+        raise RenderError(f"size={size!r:.120}: must be two numbers (width, height) [in]")
+    pixels = []
+    for name, value in zip(("width", "height"), size, strict=True):
+        inches = check.render_real(f"size ({name})", value, 0.0, math.inf, strict_low=True, unit="in")
+        px = round(min(inches * dpi, 1e9))
+        if not PIXEL_RANGE[0] <= px <= PIXEL_RANGE[1]:
+            raise RenderError(
+                f"size={tuple(size)!r:.120}: the {name} is {inches:g} in x {dpi:g} dpi = "
+                f"{inches * dpi:.4g} px, outside [{PIXEL_RANGE[0]}, {PIXEL_RANGE[1]}] px"
+            )
+        pixels.append(px)
+    return pixels[0], pixels[1]
+
+
+__all__ = ["DPI_RANGE", "MAX_FRAMES", "PIXEL_RANGE", "animate_run", "frame_states"]

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from .._optional import require
-from .style import figure
+from .style import figure, save
 
 #: line styles cycled so that coinciding curves stay distinguishable
 _STYLES = ("-", "--", ":", "-.", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)), (0, (1, 2)), (0, (8, 2, 1, 2)))
@@ -81,7 +81,7 @@ def save_compare_figure(results: dict[str, Any], path: str, title: str | None = 
     ax.set_title("Push recovery on a tilted foot")
     ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, frameon=False)
     ax.grid(True, alpha=0.3)
-    fig.savefig(path, dpi=110)
+    save(fig, path, dpi=110)
     written = [path]
     stem, ext = os.path.splitext(path)
     fig.canvas.draw()
@@ -89,7 +89,7 @@ def save_compare_figure(results: dict[str, Any], path: str, title: str | None = 
     for ax, suffix in zip(axes, panels, strict=True):
         box = ax.get_tightbbox(renderer).transformed(fig.dpi_scale_trans.inverted())
         panel = f"{stem}_{suffix}{ext}"
-        fig.savefig(panel, dpi=110, bbox_inches=box.expanded(1.02, 1.02))
+        save(fig, panel, dpi=110, bbox_inches=box.expanded(1.02, 1.02))
         written.append(panel)
     return written
 

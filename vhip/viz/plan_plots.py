@@ -2,19 +2,20 @@
 
 from __future__ import annotations
 
-import math
 import os
 from typing import Any
 
 import numpy as np
 
+from .. import _validation as check
 from .._optional import require
-from ..control.plan import Plan, plan_trajectory
-from ..exceptions import PlanError
+from ..control.controls import Controls
+from ..control.plan import MAX_HORIZON, Plan, plan_trajectory
+from ..exceptions import PlanError, ProblemError
 from ..model.contact import Contact
 from ..simulation.result import SimulationResult
 from .solution_plots import plot_stiffness_s, plot_stiffness_t
-from .style import check_figure_path, figure
+from .style import check_figure_path, figure, save
 
 
 def plot_plan_vs_run(plan: Plan, result: SimulationResult | None = None, axes: Any = None) -> Any:
@@ -93,33 +94,51 @@ def save_plan_figure(
     r"""Save a figure of one cycle's plan: :math:`\lambda, \omega^2` in :math:`s` and :math:`t`, CoM and CoP.
 
     Args:
-        controls: Output of a stabilizer's ``compute`` (not at rest).
+        controls: Output of a stabilizer's ``compute`` (:class:`vhip.control.Controls`, not at rest).
         com: CoM position [m] the controls were computed from.
         comd: CoM velocity [m/s] the controls were computed from.
         cop_gain: The 3D stabilizer's CoP gain :math:`k`, or None for a 2D plan.
-        path: Output file (.png, .pdf or .svg).
-        result: Optional closed-loop run from the same state, drawn as "realised".
-        contact: The stabilizer's contact (default: ``result.contact``);
-            required for a 3D plan.
-        gravity: Gravity [m s^-2] (default: the capture problem's).
-        horizon: Plan horizon [s] (default: last switch time + 1.5 s).
+        path: Output file (.png, .pdf or .svg), checked before any work.
+        result: Optional closed-loop run from the same state (a
+            :class:`vhip.SimulationResult`), drawn as "realised".
+        contact: The stabilizer's contact (a :class:`vhip.Contact`); default
+            ``result.contact``, else ``controls.contact``.
+        gravity: Gravity [m s^-2], a finite number > 0 (default: the capture problem's).
+        horizon: Plan horizon [s], a number in (0, :data:`vhip.control.plan.MAX_HORIZON`]
+            (default: last switch time + 1.5 s).
 
     Returns:
         The path written.
 
     Raises:
-        PlanError: Rest controls (nothing planned), missing contact, bad path.
+        RenderError: A bad path, or the file cannot be written.
+        PlanError: Rest controls (nothing planned), an argument of the wrong
+            type (controls, result, contact), a bad horizon, or a plan that
+            diverges out of the float range.
+        ProblemError: A bad gravity or CoP gain.
     """
     path = check_figure_path(path)
+    if not isinstance(controls, Controls):
+        raise PlanError(
+            f"controls={controls!r:.80}: must be vhip.control.Controls (a stabilizer's compute output)"
+        )
+    if result is not None and not isinstance(result, SimulationResult):
+        raise PlanError(f"result={result!r:.80}: must be a vhip.SimulationResult or None")
+    if contact is not None and not isinstance(contact, Contact):
+        raise PlanError(f"contact={contact!r:.80}: must be a vhip.Contact or None")
     solution = controls.solution
     if solution is None:
         raise PlanError("rest controls: there is no plan to draw")
     if contact is None and result is not None:
         contact = result.contact
-    g = float(solution.problem.gravity if gravity is None else gravity)
-    t_end = float(solution.switch_times[-1] + 1.5) if horizon is None else float(horizon)
-    if not (math.isfinite(t_end) and t_end > 0):
-        raise PlanError(f"horizon={horizon!r}: must be finite and > 0 [s]")
+    g = check.positive("gravity", solution.problem.gravity if gravity is None else gravity, unit="m s^-2")
+    if horizon is None:
+        t_end = min(float(solution.switch_times[-1] + 1.5), MAX_HORIZON)
+    else:
+        try:
+            t_end = check.real("horizon", horizon, low=0.0, strict_low=True, high=MAX_HORIZON, unit="s")
+        except ProblemError as exc:
+            raise PlanError(f"{exc} (the plan's horizon, at most MAX_HORIZON = {MAX_HORIZON:g} s)") from None
     times = np.union1d(np.linspace(0.0, t_end, 301), solution.switch_times[solution.switch_times <= t_end])
     plan = plan_trajectory(controls, com, comd, times, g, cop_gain=cop_gain, contact=contact)
     fig = figure((12.0, 8.6 if result is not None else 8.0))
@@ -138,8 +157,7 @@ def save_plan_figure(
         fig.text(0.5, 0.005, receding_horizon_caption(plan, result), ha="center", va="bottom",
                  fontsize="small")  # fmt: skip
         fig.get_layout_engine().set(rect=(0.0, 0.06, 1.0, 0.94))
-    fig.savefig(path, dpi=110)
-    return path
+    return save(fig, path, dpi=110)
 
 
 def receding_horizon_caption(plan: Plan, result: SimulationResult) -> str:

@@ -12,7 +12,7 @@ from .._optional import require
 from ..exceptions import RenderError
 from ..model.contact import Contact
 from ..simulation.result import SimulationResult
-from .style import COLORS, bounds_lines, check_figure_path, figure, new_axes
+from .style import COLORS, bounds_lines, check_figure_path, figure, new_axes, save
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -193,8 +193,7 @@ def save_run_figure(result: SimulationResult, path: str | os.PathLike[str], titl
     for ax in axes[:-1]:
         ax.tick_params(labelbottom=False)
     fig.suptitle(title if title is not None else _run_summary(result), fontsize="large")
-    fig.savefig(path, dpi=110)
-    return path
+    return save(fig, path, dpi=110)
 
 
 def _run_summary(result: SimulationResult) -> str:

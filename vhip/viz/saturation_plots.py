@@ -12,7 +12,7 @@ from .._optional import require
 from ..analysis.saturation import SaturationRun
 from ..exceptions import RenderError
 from ..model.contact import Contact
-from .style import check_figure_path, figure
+from .style import check_figure_path, figure, save
 
 
 def plot_saturation(runs: Sequence[SaturationRun], contact: Contact, axes: Any = None) -> Any:
@@ -101,8 +101,7 @@ def save_saturation_figure(
         title or "CoP first, then height: CoM paths for a sweep of the CoM-to-contact distance d (Fig. 2)",
         fontsize="medium",
     )
-    fig.savefig(path, dpi=120)
-    return path
+    return save(fig, path, dpi=120)
 
 
 __all__ = ["plot_saturation", "save_saturation_figure"]

@@ -14,6 +14,7 @@ import os
 from typing import TYPE_CHECKING, Any
 
 from .._optional import require
+from ..exceptions import RenderError
 from .video import check_output
 
 if TYPE_CHECKING:
@@ -58,13 +59,24 @@ def bounds_lines(ax: Axes, lo: float, hi: float, label: str) -> None:
 
 
 def check_figure_path(path: str | os.PathLike[str], option: str = "output") -> str:
-    """Validate a figure path (.png, .pdf or .svg, existing writable folder) before any work."""
+    """Validate a figure path before any work (.png, .pdf or .svg; the rules of :func:`check_output`).
+
+    Raises:
+        RenderError: Naming the option, the path and what is wrong.
+    """
     return check_output(path, FIGURE_FORMATS, option)
 
 
-def save(fig: Any, path: str, dpi: int = 110) -> str:
-    """Save a figure; returns the path."""
-    fig.savefig(path, dpi=dpi)
+def save(fig: Any, path: str, dpi: int = 110, **kwargs: Any) -> str:
+    """Save a figure; returns the path.
+
+    Raises:
+        RenderError: The file cannot be written (disk full, folder removed meanwhile...).
+    """
+    try:
+        fig.savefig(path, dpi=dpi, **kwargs)
+    except OSError as exc:
+        raise RenderError(f"cannot write {path!r}: {exc.strerror or exc}") from None
     return path
 
 

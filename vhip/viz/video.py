@@ -18,10 +18,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _validation as check
 from .._optional import require
 from ..exceptions import RenderError
 
 FORMATS = (".mp4", ".gif")
+MAX_FPS = 240.0
+"""Highest frame rate [1/s] accepted by the writer and :func:`vhip.viz.animation.animate_run`."""
 
 
 def gif_durations(count: int, fps: float) -> list[int]:
@@ -33,21 +36,19 @@ def gif_durations(count: int, fps: float) -> list[int]:
 def check_output(
     path: str | os.PathLike[str], formats: tuple[str, ...] = FORMATS, option: str = "path"
 ) -> str:
-    """Validate an output path before any work: known suffix and an existing, writable folder.
+    """Validate an output path before any work; returns it as a ``str``.
+
+    The shared check of every output file of vhip (figures, videos, JSON,
+    Markdown): a ``str`` or ``os.PathLike`` (never ``None``, a number, which
+    would be a file descriptor, or ``bytes``), not empty, no NUL character,
+    a known suffix, not a folder, in an existing folder, and writable for
+    real: the file is opened for appending (created if absent) and removed
+    again if it did not exist (:func:`vhip._validation.output_path`).
 
     Raises:
         RenderError: Naming the option, the path and what is wrong.
     """
-    text = os.fspath(path)
-    suffix = Path(text).suffix.lower()
-    if suffix not in formats:
-        raise RenderError(f"{option} {text!r}: must end with one of {', '.join(formats)}")
-    folder = Path(text).resolve().parent
-    if not folder.is_dir():
-        raise RenderError(f"{option} {text!r}: folder {str(folder)!r} does not exist")
-    if not os.access(folder, os.W_OK):
-        raise RenderError(f"{option} {text!r}: folder {str(folder)!r} is not writable")
-    return text
+    return check.output_path(option, path, formats)
 
 
 class VideoWriter:
@@ -62,9 +63,7 @@ class VideoWriter:
 
     def __init__(self, path: str | os.PathLike[str], fps: float) -> None:
         self.path = check_output(path)
-        if not fps > 0:
-            raise RenderError(f"fps={fps!r}: must be > 0")
-        self.fps = float(fps)
+        self.fps = check.render_real("fps", fps, 0.0, MAX_FPS, strict_low=True, unit="1/s")
         self.suffix = Path(self.path).suffix.lower()
         self.count = 0
         self._frames: list[NDArray[np.uint8]] = []
@@ -117,14 +116,19 @@ class VideoWriter:
                 self._writer = None
         elif self._frames:
             iio = require("imageio.v3")
-            iio.imwrite(
-                self.path,
-                np.stack(self._frames),
-                plugin="pillow",
-                extension=".gif",
-                duration=gif_durations(len(self._frames), self.fps),
-                loop=0,
-            )
+            durations = gif_durations(len(self._frames), self.fps)
+            try:
+                iio.imwrite(
+                    self.path,
+                    np.stack(self._frames),
+                    plugin="pillow",
+                    extension=".gif",
+                    # Pillow takes one delay (not a list of one) for a single frame
+                    duration=durations if len(durations) > 1 else durations[0],
+                    loop=0,
+                )
+            except OSError as exc:
+                raise RenderError(f"cannot write {self.path!r}: {exc.strerror or exc}") from None
             self._frames = []
         return self.path
 
@@ -154,4 +158,4 @@ class VideoWriter:
             self.abort()
 
 
-__all__ = ["FORMATS", "VideoWriter", "check_output", "gif_durations"]
+__all__ = ["FORMATS", "MAX_FPS", "VideoWriter", "check_output", "gif_durations"]

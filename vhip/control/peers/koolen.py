@@ -55,26 +55,64 @@ class KoolenController(PeerController):
         self.rest_distance = check.nonnegative("rest_distance", rest_distance, unit="m")
 
     def path_coefficients(self, x0: float, xd0: float, z0: float, zd0: float) -> NDArray[np.float64]:
-        """Coefficients (a1, a2, a3) of the cubic path through the state with zero orbital energy."""
+        """Coefficients (a1, a2, a3) of the cubic path through the state with zero orbital energy.
+
+        Args:
+            x0: CoM position along :math:`\\mathbf{e}_x` relative to the contact point [m], non-zero.
+            xd0: CoM velocity along :math:`\\mathbf{e}_x` [m/s], non-zero (the path slope is
+                :math:`\\dot{z}_0 / \\dot{x}_0`).
+            z0: CoM height above the contact point [m].
+            zd0: Vertical CoM velocity [m/s].
+
+        Returns:
+            The three coefficients, finite.
+
+        Raises:
+            StateError: An input that is not a finite real number (booleans and
+                strings included), ``xd0 = 0``, ``x0 = 0``, or a state so far out
+                that the coefficients leave the float range.
+        """
+        x0 = check.real("x0", x0, error=StateError, unit="m")
+        xd0 = check.real("xd0", xd0, error=StateError, unit="m/s")
+        z0 = check.real("z0", z0, error=StateError, unit="m")
+        zd0 = check.real("zd0", zd0, error=StateError, unit="m/s")
+        if xd0 == 0.0:
+            raise StateError("xd0", xd0, "must be non-zero: the path slope at the CoM is zd0 / xd0")
+        if x0 == 0.0:
+            raise StateError("com", [x0, z0], "no cubic path through this state (CoM at the contact point)")
         g, zf = self.gravity, self.target_height
-        slope = zd0 / xd0
-        h0 = z0 - x0 * slope
-        # f(x0) = z0;  f'(x0) = slope;  E = 0:
-        # 0.5 xd0^2 h0^2 = g (zf x0^2 / 2 - a2 x0^4 / 4 - 2 a3 x0^5 / 5)
-        M = np.array(
-            [
-                [x0, x0**2, x0**3],
-                [1.0, 2 * x0, 3 * x0**2],
-                [0.0, g * x0**4 / 4, 2 * g * x0**5 / 5],
-            ]
-        )
-        rhs = np.array([z0 - zf, slope, g * zf * x0**2 / 2 - 0.5 * xd0**2 * h0**2])
-        try:
-            return np.linalg.solve(M, rhs)
-        except np.linalg.LinAlgError:
+        # NumPy floats: an overflow gives inf (checked below), not Python's OverflowError
+        x, xd, z, zd = (np.float64(v) for v in (x0, xd0, z0, zd0))
+        with np.errstate(all="ignore"):
+            slope = zd / xd
+            h0 = z - x * slope
+            # f(x0) = z0;  f'(x0) = slope;  E = 0:
+            # 0.5 xd0^2 h0^2 = g (zf x0^2 / 2 - a2 x0^4 / 4 - 2 a3 x0^5 / 5)
+            M = np.array(
+                [
+                    [x, x**2, x**3],
+                    [1.0, 2 * x, 3 * x**2],
+                    [0.0, g * x**4 / 4, 2 * g * x**5 / 5],
+                ]
+            )
+            rhs = np.array([z - zf, slope, g * zf * x**2 / 2 - 0.5 * xd**2 * h0**2])
+            if not (np.all(np.isfinite(M)) and np.all(np.isfinite(rhs))):
+                raise StateError(
+                    "state", [x0, xd0, z0, zd0], "no cubic path through it (values beyond the float range)"
+                )
+            try:
+                coefficients = np.linalg.solve(M, rhs)
+            except np.linalg.LinAlgError:
+                raise StateError(
+                    "com", [x0, z0], "no cubic path through this state (CoM at the contact point)"
+                ) from None
+        if not np.all(np.isfinite(coefficients)):
             raise StateError(
-                "com", [x0, z0], "no cubic path through this state (CoM at the contact point)"
-            ) from None
+                "state",
+                [x0, xd0, z0, zd0],
+                "no finite cubic path through it (ill-conditioned: the CoM is too near the contact point)",
+            )
+        return coefficients
 
     def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         """CoP [m] (the contact point) and stiffness [s^-2] for the measured CoM state."""
