@@ -122,3 +122,89 @@ def test_version_and_module_entry_points():
     for module in ("vhip", "vhip.cli"):
         proc = subprocess.run([sys.executable, "-m", module, "--version"], capture_output=True, text=True)
         assert proc.returncode == 0 and proc.stdout.strip() == f"vhip {vhip.__version__}"
+
+
+# --- robustness: bad outputs and options are one-line errors before any work ---------------------
+
+
+@pytest.fixture
+def out_dir(tmp_path):
+    """A working folder with folders named like output files, a plain file and a compare folder."""
+    for name in ("dir.png", "dir.gif", "dir.json", "dir.md", "cmp/compare.json"):
+        (tmp_path / name).mkdir(parents=True)
+    (tmp_path / "afile").write_text("not a folder")
+    return tmp_path
+
+
+ROBUST_CASES = [
+    (["simulate", "--plot", "dir.png"], "existing folder"),
+    (["simulate", "--animate", "dir.gif"], "existing folder"),
+    (["simulate", "--json", "dir.json"], "existing folder"),
+    (["plan", "-o", "dir.png"], "existing folder"),
+    (["bench", "--quick", "--launches", "1", "--json", "dir.json"], "existing folder"),
+    (["bench", "--quick", "--launches", "1", "--markdown", "dir.md"], "existing folder"),
+    (["simulate", "--json", ""], "empty"),
+    (["simulate", "--plot", ""], "empty"),
+    (["simulate", "--animate", ""], "empty"),
+    (["plan", "-o", ""], "empty"),
+    (["bench", "--quick", "--json", ""], "empty"),
+    (["compare", "--quick", "--out", ""], "empty"),
+    (["compare", "--quick", "--out", "afile"], "cannot write"),
+    (["compare", "--quick", "--out", "cmp"], "existing folder"),
+    (["simulate", "--plot", "x.png/"], "names a folder"),
+    (["simulate", "--json", "x" * 5000 + ".json"], "cannot be written"),
+    (["simulate", "--animate", "x.gif", "--fps", "1e9"], "--fps"),
+    (["simulate", "--animate", "x.gif", "--fps", "1e300"], "--fps"),
+    (["simulate", "--animate", "x.gif", "--duration", "1000"], "frames"),
+    (["bench", "--quick", "--launches", "1", "--seed", "-1"], "--seed"),
+    (
+        ["simulate", "--controller", "2d", "--cop-gain", "3"],
+        "--cop-gain=3.0: applies to --controller 3d only",
+    ),
+    (
+        ["simulate", "--controller", "2d", "--cop-margin", "0.05"],
+        "--cop-margin=0.05: applies to --controller 3d",
+    ),
+    (["plan", "--controller", "2d", "--cop-gain", "2"], "--controller 3d only"),
+    (["simulate", "--foot-half-sizes", "1e300", "1e300"], "--foot-half-sizes"),  # no RuntimeWarning line
+    (["simulate", "--dt", "1e-310"], "max_cycles"),
+    (["simulate", "--dt", "5e-324"], "max_cycles"),
+]
+if sys.platform.startswith("linux"):
+    ROBUST_CASES += [
+        (["simulate", "--plot", "/proc/x.png"], "cannot be written"),  # os.access passes as root
+        (["plan", "-o", "/proc/x.png"], "cannot be written"),
+    ]
+
+
+@pytest.mark.parametrize(("argv", "message"), ROBUST_CASES, ids=[" ".join(a)[:60] for a, _ in ROBUST_CASES])
+def test_bad_outputs_and_options_fail_before_any_work(argv, message, out_dir):
+    before = sorted(p.name for p in out_dir.iterdir())
+    proc = subprocess.run(
+        [sys.executable, "-m", "vhip", *argv], capture_output=True, text=True, cwd=out_dir, timeout=120
+    )  # the long runs (bench: minutes, compare: 40 s, an animation) never start
+    assert proc.returncode == 2, proc.stderr
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("vhip: error:"), proc.stderr
+    assert message in lines[0], lines[0]
+    assert sorted(p.name for p in out_dir.iterdir()) == before  # the write probes left nothing behind
+
+
+def test_cop_options_default_to_the_paper_for_3d_only(capsys):
+    from vhip.cli import parser
+    from vhip.cli._common import check_model_options
+
+    args = parser().parse_args(["simulate"])
+    assert args.cop_gain is None and args.cop_margin is None  # so that an explicit 2d use is detected
+    check_model_options(args)
+    assert args.cop_gain == 2.0 and args.cop_margin == 0.0  # the paper's k = 2, no margin
+    args = parser().parse_args(["simulate", "--controller", "2d"])
+    check_model_options(args)
+    assert args.cop_gain is None and args.cop_margin is None
+    with pytest.raises(SystemExit):
+        main(["simulate", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--controller 3d only (default: 2, the paper's)" in text
+    assert "--controller 3d only (default: 0)" in text
+    assert main(["simulate", "--controller", "2d", "--duration", "0.3"]) in (0, 1)

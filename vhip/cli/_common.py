@@ -12,13 +12,18 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
-from ..exceptions import ProblemError
+from ..exceptions import ProblemError, RenderError
 from ..model.contact import check_rpy
 from ..scenarios import paper
 
 G = 9.81
 #: The paper's stiffness bounds [0.1 g, 2 g] [s^-2]
 LAMBDA_BOUNDS = (0.1 * G, 2.0 * G)
+#: Defaults of --cop-gain and --cop-margin [m] with --controller 3d (the paper's k = 2, no margin)
+COP_GAIN = 2.0
+COP_MARGIN = 0.0
+#: Largest foot half-size accepted on the command line [m]
+MAX_FOOT_HALF_SIZE = 5.0
 
 
 class Parser(argparse.ArgumentParser):
@@ -82,6 +87,8 @@ def count(low: int = 1, high: int | None = None) -> Callable[[str], int]:
             value = int(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if high is None and value < low:
+            raise argparse.ArgumentTypeError(f"{text!r} must be an integer >= {low}")
         if value < low or (high is not None and value > high):
             raise argparse.ArgumentTypeError(f"{text!r} must be between {low} and {high}")
         return value
@@ -127,10 +134,10 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument(
         "--foot-half-sizes",
         nargs=2,
-        type=number(0.0, strict=True),
+        type=number(0.0, MAX_FOOT_HALF_SIZE, strict=True),
         metavar=("HALF_LENGTH", "HALF_WIDTH"),
         default=paper.FOOT,
-        help="half-length and half-width of the rectangular foot [m]",
+        help=f"half-length and half-width of the rectangular foot [m], each in (0, {MAX_FOOT_HALF_SIZE:g}]",
     )
     group.add_argument(
         "--target-height",
@@ -151,14 +158,20 @@ def add_model_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument(
         "--cop-gain",
         type=gain,
-        default=2.0,
-        help="CoP gain k > 1 of Eq. (42) (the paper's 2), or 'adaptive' (recovers more)",
+        default=None,
+        help=(
+            "CoP gain k > 1 of Eq. (42), or 'adaptive' (recovers more); --controller 3d only "
+            f"(default: {COP_GAIN:g}, the paper's)"
+        ),
     )
     group.add_argument(
         "--cop-margin",
         type=number(0.0),
-        default=0.0,
-        help="distance kept between the CoP and the foot's edges [m]",
+        default=None,
+        help=(
+            "distance kept between the CoP and the foot's edges [m]; --controller 3d only "
+            f"(default: {COP_MARGIN:g})"
+        ),
     )
     group.add_argument(
         "--friction",
@@ -205,16 +218,48 @@ def contact_of(args: argparse.Namespace) -> Any:
     return Contact.from_rpy(args.contact_position, rpy, half_sizes=tuple(args.foot_half_sizes))
 
 
+def check_model_options(args: argparse.Namespace) -> None:
+    """Fill the 3D defaults of --cop-gain and --cop-margin; reject them with --controller 2d.
+
+    Raises:
+        ProblemError: --cop-gain or --cop-margin given with --controller 2d
+            (Problem 1 keeps the CoP at the contact point).
+    """
+    if args.controller == "2d":
+        for option, value in (("--cop-gain", args.cop_gain), ("--cop-margin", args.cop_margin)):
+            if value is not None:
+                raise ProblemError(
+                    option, value, "applies to --controller 3d only (the 2D stabilizer keeps the CoP fixed)"
+                )
+        return
+    if args.cop_gain is None:
+        args.cop_gain = COP_GAIN
+    if args.cop_margin is None:
+        args.cop_margin = COP_MARGIN
+
+
 def stabilizer_of(args: argparse.Namespace, contact: Any, **kwargs: Any) -> Any:
-    """The stabilizer of the model options."""
+    """The stabilizer of the model options (after :func:`check_model_options`)."""
     from ..control.factory import make_stabilizer
+
+    check_model_options(args)
+    cop_gain = COP_GAIN if args.cop_gain is None else args.cop_gain
 
     lmin, lmax = args.lambda_bounds
     return make_stabilizer(
-        args.controller, contact, target_height(args), lmin, lmax, cop_gain=args.cop_gain,
+        args.controller, contact, target_height(args), lmin, lmax, cop_gain=cop_gain,
         nb_steps=args.nb_steps, solver=args.solver, gravity=G, cop_margin=args.cop_margin,
         friction=args.friction, max_height=args.max_height, min_height=args.min_height, **kwargs,
     )  # fmt: skip
+
+
+def write_text(path: str, text: str) -> None:
+    """Write a text file (checked before the long work); RenderError if it fails now."""
+    try:
+        with open(path, "w", encoding="utf-8") as handle:
+            handle.write(text)
+    except OSError as exc:
+        raise RenderError(f"cannot write {path!r}: {exc.strerror or exc}") from None
 
 
 def fmt(value: float | None, spec: str = ".2f", missing: str = "-") -> str:
@@ -225,10 +270,14 @@ def fmt(value: float | None, spec: str = ".2f", missing: str = "-") -> str:
 
 
 __all__ = [
+    "COP_GAIN",
+    "COP_MARGIN",
     "LAMBDA_BOUNDS",
+    "MAX_FOOT_HALF_SIZE",
     "HelpFormatter",
     "Parser",
     "add_model_arguments",
+    "check_model_options",
     "contact_of",
     "count",
     "fmt",
@@ -236,4 +285,5 @@ __all__ = [
     "number",
     "stabilizer_of",
     "target_height",
+    "write_text",
 ]

@@ -6,7 +6,7 @@ import argparse
 import json
 
 from ..viz.video import check_output
-from ._common import count
+from ._common import count, write_text
 
 DESCRIPTION = """\
 Benchmark the capture-problem solvers on the paper's Section V protocol (225 launches; --quick: 12):
@@ -22,7 +22,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--launches", type=count(1, 100_000), default=None, help="sampler launches (default 225)"
     )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the sampler")
+    parser.add_argument(
+        "--seed", type=count(0), default=0, help="seed of the sampler, an integer >= 0 (default 0)"
+    )
     parser.add_argument("--json", metavar="FILE.json", help="save the results as JSON")
     parser.add_argument("--markdown", metavar="FILE.md", help="save the table as Markdown")
 
@@ -31,18 +33,16 @@ def run(args: argparse.Namespace) -> int:
     """Run ``vhip bench``; returns 0."""
     from ..analysis.bench import run_benchmark
 
-    if args.json:
+    if args.json is not None:
         check_output(args.json, (".json",), "--json")
-    if args.markdown:
+    if args.markdown is not None:
         check_output(args.markdown, (".md",), "--markdown")
     results = run_benchmark(quick=args.quick, launches=args.launches, seed=args.seed)
     print(results["markdown"], end="")
-    if args.json:
-        with open(args.json, "w", encoding="utf-8") as handle:
-            json.dump(results, handle, indent=1)
-    if args.markdown:
-        with open(args.markdown, "w", encoding="utf-8") as handle:
-            handle.write(results["markdown"])
+    if args.json is not None:
+        write_text(args.json, json.dumps(results, indent=1))
+    if args.markdown is not None:
+        write_text(args.markdown, results["markdown"])
     return 0
 
 

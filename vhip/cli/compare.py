@@ -6,10 +6,26 @@ import argparse
 import json
 import os
 
+from .. import _validation as check
+from ..viz.video import check_output
+from ._common import write_text
+
 DESCRIPTION = """\
 Run every controller in closed loop on the stepping scenario, a capture-region map and a push sweep;
 write compare.md, compare.json and compare*.png in --out (about 20 s with --quick, a few minutes without).
 """
+
+
+#: Files written in --out (the figures also get one file per panel)
+OUTPUTS = (
+    "compare.json",
+    "compare.md",
+    *(
+        f"{stem}{panel}.png"
+        for stem in ("compare", "compare_robot")
+        for panel in ("", "_stepping", "_map", "_pushes")
+    ),
+)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -21,28 +37,22 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Run ``vhip compare``; returns 0."""
     from ..analysis.compare import run_comparison
-    from ..exceptions import RenderError
     from ..viz.compare_plots import save_compare_figure
 
-    try:
-        os.makedirs(args.out, exist_ok=True)
-    except OSError as exc:
-        raise RenderError(f"--out {args.out!r}: cannot create the folder ({exc.strerror})") from None
-    if not os.access(args.out, os.W_OK):
-        raise RenderError(f"--out {args.out!r}: folder is not writable")
+    out = check.output_folder("--out", args.out)
+    for name in OUTPUTS:  # every file this command writes, checked before the long run
+        check_output(os.path.join(out, name), (os.path.splitext(name)[1],), "--out")
     results = run_comparison(quick=args.quick)
-    with open(os.path.join(args.out, "compare.json"), "w", encoding="utf-8") as handle:
-        json.dump(results, handle)
-    with open(os.path.join(args.out, "compare.md"), "w", encoding="utf-8") as handle:
-        handle.write(results["markdown"])
-    save_compare_figure(results, os.path.join(args.out, "compare.png"), title="Without robot limits")
+    write_text(os.path.join(out, "compare.json"), json.dumps(results))
+    write_text(os.path.join(out, "compare.md"), results["markdown"])
+    save_compare_figure(results, os.path.join(out, "compare.png"), title="Without robot limits")
     robot = results["robot"]
     save_compare_figure(
-        robot, os.path.join(args.out, "compare_robot.png"), title=robot["limits"]["name"].capitalize()
+        robot, os.path.join(out, "compare_robot.png"), title=robot["limits"]["name"].capitalize()
     )
     print(results["markdown"], end="")
-    print(f"wrote {args.out}/compare.md, compare.json, compare*.png in {results['seconds']:.0f} s")
+    print(f"wrote {out}/compare.md, compare.json, compare*.png in {results['seconds']:.0f} s")
     return 0
 
 
-__all__ = ["DESCRIPTION", "add_arguments", "run"]
+__all__ = ["DESCRIPTION", "OUTPUTS", "add_arguments", "run"]

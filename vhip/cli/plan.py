@@ -9,7 +9,7 @@ import numpy as np
 from ..exceptions import NoSolutionFound, PlanError
 from ..scenarios import paper
 from ..viz.style import check_figure_path
-from ._common import add_model_arguments, contact_of, number, stabilizer_of
+from ._common import add_model_arguments, check_model_options, contact_of, number, stabilizer_of
 
 DESCRIPTION = """\
 Solve the capture problem of one state and draw its plan: lambda and omega^2 in s and in time, the
@@ -53,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from ..simulation import simulate
     from ..viz.plan_plots import save_plan_figure
 
+    check_model_options(args)
     output = check_figure_path(args.output, "--output")
     com, comd = np.array(args.com), np.array(args.comd)
     contact = contact_of(args)

@@ -8,11 +8,21 @@ from typing import Any
 
 import numpy as np
 
+from ..exceptions import RenderError
 from ..scenarios import paper
+from ..viz.animation import MAX_FRAMES
 from ..viz.style import FIGURE_FORMATS
 from ..viz.video import FORMATS as VIDEO_FORMATS
-from ..viz.video import check_output
-from ._common import add_model_arguments, contact_of, fmt, number, stabilizer_of, target_height
+from ..viz.video import MAX_FPS, check_output
+from ._common import (
+    add_model_arguments,
+    check_model_options,
+    contact_of,
+    fmt,
+    number,
+    stabilizer_of,
+    target_height,
+)
 
 DESCRIPTION = """\
 Closed-loop push recovery of the variable-height inverted pendulum.
@@ -82,24 +92,34 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--animate", metavar="FILE", help="render the run to .mp4 or .gif (needs the plot extra)"
     )
     out.add_argument(
-        "--fps", type=number(0.0, strict=True), default=30.0, help="frames per second of --animate"
+        "--fps",
+        type=number(0.0, MAX_FPS, strict=True),
+        default=30.0,
+        help=f"frames per second of --animate, in (0, {MAX_FPS:g}]",
     )
 
 
 def check_outputs(args: argparse.Namespace) -> None:
-    """Check every output path before any work (RenderError naming the option)."""
-    if args.json:
+    """Check every output path, and the frame count of --animate, before any work (RenderError)."""
+    if args.json is not None:
         check_output(args.json, (".json",), "--json")
-    if args.plot:
+    if args.plot is not None:
         check_output(args.plot, FIGURE_FORMATS, "--plot")
-    if args.animate:
+    if args.animate is not None:
         check_output(args.animate, VIDEO_FORMATS, "--animate")
+        frames = math.floor(args.duration * args.fps + 1e-9) + 1
+        if frames > MAX_FRAMES:
+            raise RenderError(
+                f"--animate: {args.duration:g} s at --fps {args.fps:g} is {frames} frames, more than "
+                f"{MAX_FRAMES}: lower --fps or --duration"
+            )
 
 
 def run(args: argparse.Namespace) -> int:
     """Run ``vhip simulate``; returns 0 when the CoM came to rest, 1 otherwise."""
     from ..simulation import simulate
 
+    check_model_options(args)
     check_outputs(args)
     contact = contact_of(args)
     z_f = target_height(args)
@@ -111,13 +131,13 @@ def run(args: argparse.Namespace) -> int:
     result = simulate(controller, com, comd, dt=args.dt, duration=args.duration, pushes=pushes,
                       rest_tolerance=args.rest_tolerance)  # fmt: skip
     print(summary(args, controller, result, comd))
-    if args.json:
+    if args.json is not None:
         print(f"  saved              {result.save_json(args.json)}")
-    if args.plot:
+    if args.plot is not None:
         from ..viz.run_plots import save_run_figure
 
         print(f"  figure             {save_run_figure(result, args.plot)}")
-    if args.animate:
+    if args.animate is not None:
         from ..viz.animation import animate_run
 
         print(f"  animation          {animate_run(result, args.animate, fps=args.fps)}")
