@@ -2,7 +2,7 @@
 
 vhip's kernels are compiled by numba on first use and cached on disk, so that
 only the first process on a machine pays the compilation (on two cores about
-20-40 s for the core kernels, 40-60 s more for the stepping ones, compiled
+30-45 s for the core kernels, 45-60 s more for the stepping ones, compiled
 only when stepping is first used). Where the cache lives:
 
 1. ``NUMBA_CACHE_DIR`` when set (numba's own setting; set it to move the cache);
@@ -66,7 +66,7 @@ KERNEL_GROUPS: dict[str, tuple[str, ...]] = {
 KERNEL_MODULES = tuple(name for names in KERNEL_GROUPS.values() for name in names)
 
 #: Typical first compilation on a 2-core machine [s] per group (measured by ``vhip precompile``).
-TYPICAL_COMPILE_SECONDS = {"core": "20-40", "stepping": "40-60"}
+TYPICAL_COMPILE_SECONDS = {"core": "30-45", "stepping": "45-60"}
 
 _WARMUPS: list[tuple[str, str, Callable[[], None]]] = []  # (module, label, function)
 _lock = threading.RLock()
