@@ -208,3 +208,12 @@ def test_cop_options_default_to_the_paper_for_3d_only(capsys):
     assert "--controller 3d only (default: 2, the paper's)" in text
     assert "--controller 3d only (default: 0)" in text
     assert main(["simulate", "--controller", "2d", "--duration", "0.3"]) in (0, 1)
+
+
+@pytest.mark.parametrize("command", sorted(__import__("vhip.cli", fromlist=["COMMANDS"]).COMMANDS))
+def test_help_never_shows_an_empty_default(command, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([command, "--help"])
+    assert exc.value.code == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert "(default: )" not in text and "(default: None)" not in text and "(default: [])" not in text

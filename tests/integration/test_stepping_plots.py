@@ -47,3 +47,25 @@ def test_foothold_map_array_and_figure(tmp_path):
     assert (fmap.codes[:, np.abs(grid.x) < 0.2] == -100).any()
     save_foothold_map(fmap, stance, tmp_path / "map.png")
     assert (tmp_path / "map.png").stat().st_size > 5_000
+
+
+def test_animation_legend_names_each_item_once(tmp_path, monkeypatch):
+    """With two contacts the legend still lists the contact point once."""
+    from mpl_toolkits.mplot3d import Axes3D
+
+    from vhip.viz.step_plots import animate_step_run
+
+    labels = []
+    legend = Axes3D.legend
+
+    def recording_legend(self, *args, **kwargs):
+        labels.append(self.get_legend_handles_labels()[1])
+        return legend(self, *args, **kwargs)
+
+    monkeypatch.setattr(Axes3D, "legend", recording_legend)
+    _, result = stepping_run()
+    assert len(result.contacts) == 2
+    animate_step_run(result, tmp_path / "run.gif", fps=10, progress=False, max_frames=2, dpi=40)
+    assert len(labels) == 1
+    assert labels[0].count(r"contact point $r_f$") == 1
+    assert len(labels[0]) == len(set(labels[0]))

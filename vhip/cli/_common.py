@@ -44,7 +44,7 @@ class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescript
 
     def _expand_help(self, action: argparse.Action) -> str:
         default = action.default
-        if isinstance(default, (list, tuple)):
+        if isinstance(default, (list, tuple)) and len(default) > 0:
             action = argparse.Action(
                 action.option_strings,
                 action.dest,

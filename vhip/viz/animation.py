@@ -143,8 +143,8 @@ def animate_run(
     canvas = FigureCanvasAgg(fig)
     ax: Any = fig.add_subplot(projection="3d")
     fig.subplots_adjust(left=0.0, right=0.96, bottom=0.07, top=0.93)
-    for contact in result.contacts:
-        draw_polygon_3d(ax, contact)
+    for index, contact in enumerate(result.contacts):
+        draw_polygon_3d(ax, contact, label=index == 0)
     ax.plot(*result.rest_point, "*", color="k", ms=8, label="rest point")
     outline = np.vstack([result.com, result.cop, *[c.world_vertices for c in result.contacts]])
     set_limits_3d(ax, outline, 1.2)

@@ -47,14 +47,17 @@ def set_limits_3d(ax: Any, points: NDArray[np.float64], vertical_scale: float | 
         axis.set_major_locator(MaxNLocator(4))
 
 
-def draw_polygon_3d(ax: Any, contact: Contact, alpha: float = 0.35) -> None:
-    """Draw a contact polygon (filled, in the world frame) on 3D axes."""
+def draw_polygon_3d(ax: Any, contact: Contact, alpha: float = 0.35, label: bool = True) -> None:
+    """Draw a contact polygon (filled, in the world frame) and its contact point on 3D axes.
+
+    ``label``: name the contact point in the legend (once per figure).
+    """
     from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
     verts = contact.world_vertices
     poly = Poly3DCollection([verts], facecolor=COLORS["polygon"], edgecolor="k", alpha=alpha, lw=1.0)
     ax.add_collection3d(poly)
-    ax.plot(*contact.position, "k+", ms=8, label=r"contact point $r_f$")
+    ax.plot(*contact.position, "k+", ms=8, label=r"contact point $r_f$" if label else None)
 
 
 def plot_run_3d(
