@@ -11,7 +11,9 @@
    ``perf_counter`` around the call, interleaved problem by problem so both
    solvers see the same machine load;
 3. times ``Stabilizer3D.compute`` on the recorded 3D states (cold and warm
-   started), the per-cycle problem update ``CaptureProblem.with_state``, the
+   started; and, alternating state by state, without and with robot limits:
+   CoP margin 1 cm, friction 0.7, CoM at most 0.10 m above the target height,
+   a mass), the per-cycle problem update ``CaptureProblem.with_state``, the
    batch API, time against N, and the first call in a fresh process.
 
 Results are medians and ratios measured in the same run; the machine is
@@ -34,6 +36,7 @@ from .._progress import progress
 from ..control import Stabilizer2D, Stabilizer3D
 from ..control.base import Controller
 from ..control.controls import Controls
+from ..exceptions import NoSolutionFound, ProblemError
 from ..problem.capture_problem import CaptureProblem
 from ..scenarios.sampling import sample_state
 from ..simulation import simulate
@@ -171,6 +174,48 @@ def time_compute(states: list, contacts: list, warm: bool) -> dict[str, float]:
     return _stats(times)
 
 
+ROBOT_LIMITS = {"cop_margin": 0.01, "friction": 0.7, "max_height": TARGET_HEIGHT + 0.10, "mass": 38.0}
+"""The robot limits of ``vhip compare`` (margin [m], friction coefficient, height [m], mass [kg])."""
+
+
+def time_compute_limits(states: list, contacts: list) -> dict[str, Any]:
+    """Time ``compute`` without and with :data:`ROBOT_LIMITS`, alternating on the same states (k = 2).
+
+    A state the limited controller cannot stop raises ``NoSolutionFound``; that
+    call is timed too (it is what a control loop pays), and counted. Contacts
+    that cannot hold the rest state with friction 0.7 are skipped in both.
+    """
+    plain_times: list[float] = []
+    limited_times: list[float] = []
+    refused = 0
+    plain = limited = None
+    last = None
+    for (com, comd), contact in zip(states, contacts, strict=True):
+        if contact is not last:
+            last = contact
+            common = {"gravity": G, "cop_gain": 2.0}
+            plain = Stabilizer3D(contact, TARGET_HEIGHT, LAMBDA_MIN, LAMBDA_MAX, cop_margin=0.0, **common)
+            try:
+                limited = Stabilizer3D(
+                    contact, TARGET_HEIGHT, LAMBDA_MIN, LAMBDA_MAX, **common, **ROBOT_LIMITS
+                )
+            except ProblemError:
+                limited = None
+        if limited is None or plain is None:
+            continue
+        for ctrl, times in ((plain, plain_times), (limited, limited_times)):
+            start = time.perf_counter()
+            try:
+                ctrl.compute(com, comd)
+            except NoSolutionFound:
+                if ctrl is limited:
+                    refused += 1
+            times.append(time.perf_counter() - start)
+    out = {"plain": _stats(plain_times), "limited": _stats(limited_times), "refused": refused}
+    out["ratio"] = out["limited"]["median_us"] / out["plain"]["median_us"]
+    return out
+
+
 def time_update(problems: list[CaptureProblem]) -> dict[str, float]:
     """Time the per-cycle update ``CaptureProblem.with_state`` (validated) on recorded states."""
     times = []
@@ -286,6 +331,16 @@ def _markdown(results: dict[str, Any]) -> str:
         "",
         f"Stabilizer3D.compute: median {c['median_us']:.1f} us (cold start), "
         f"{w['median_us']:.1f} us (warm start from the previous cycle).",
+    ]
+    if "compute_limits" in results:
+        lim = results["compute_limits"]
+        lines.append(
+            f"Stabilizer3D.compute with robot limits (margin 1 cm, mu 0.7, z_max = z_f + 0.10 m, mass), "
+            f"alternating with the same controller without: median {lim['limited']['median_us']:.1f} us "
+            f"vs {lim['plain']['median_us']:.1f} us (x{lim['ratio']:.2f}) on {lim['plain']['count']} states "
+            f"({lim['refused']} of them not stoppable within the limits)."
+        )
+    lines += [
         f"CaptureProblem.with_state (per-cycle update): median {results['update']['median_us']:.2f} us.",
         f"Batch solve_capture_problems: {b['problems_per_second']:.0f} problems/s "
         f"({b['problems']} problems, N = 10).",
@@ -321,6 +376,7 @@ def run_benchmark(quick: bool = False, launches: int | None = None, seed: int = 
     states = recorded["states3d"]
     results["compute_cold"] = time_compute(states, recorded["contacts3d"], warm=False)
     results["compute_warm"] = time_compute(states, recorded["contacts3d"], warm=True)
+    results["compute_limits"] = time_compute_limits(states, recorded["contacts3d"])
     results["batch"] = time_batch(recorded["3d"], repeat=5 if quick else 40)
     results["first_call"] = first_call_cost()
     results["seconds"] = time.perf_counter() - t0
