@@ -190,3 +190,19 @@ def test_everything_can_be_copied_and_pickled(how):
     foot = _objects()["contact"]
     twin = pickle.loads(pickle.dumps(foot))
     assert np.array_equal(twin.world_vertices, foot.world_vertices) and twin.inradius == foot.inradius
+
+
+def test_a_run_whose_state_overflows_ends_with_a_failure_not_nan():
+    import warnings
+
+    from vhip.scenarios import push_recovery
+
+    sc = push_recovery()
+    ctrl = vhip.Stabilizer3D(sc.contact, sc.target_height, *sc.lambda_bounds)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no numpy overflow warning leaks either
+        result = vhip.simulate(ctrl, sc.com, sc.comd, dt=1000.0, duration=1000.0)
+    assert "overflowed" in result.failure and "shorten dt" in result.failure
+    assert np.isfinite(result.com).all() and np.isfinite(result.comd).all()
+    assert len(result.t) == len(result.cop) == len(result.com) - 1 == 0
+    assert not result.metrics["came_to_rest"]

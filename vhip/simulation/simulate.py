@@ -145,12 +145,21 @@ def simulate(
         statuses.append(controls.status)
         index.append(contacts.index(contact))
         t_now, t_end = t, t + dt
-        while pending and pending[0].time < t_end:
-            push = pending.pop(0)
-            c, v = integrate_unchecked(c, v, cop, lam, push.time - t_now, gravity)
-            v = v + np.asarray(push.delta_velocity)
-            t_now = push.time
-        c, v = integrate_unchecked(c, v, cop, lam, t_end - t_now, gravity)
+        with np.errstate(over="ignore", invalid="ignore"):  # an overflow ends the run just below
+            while pending and pending[0].time < t_end:
+                push = pending.pop(0)
+                c, v = integrate_unchecked(c, v, cop, lam, push.time - t_now, gravity)
+                v = v + np.asarray(push.delta_velocity)
+                t_now = push.time
+            c, v = integrate_unchecked(c, v, cop, lam, t_end - t_now, gravity)
+        if not (np.isfinite(c).all() and np.isfinite(v).all()):
+            failure = (
+                f"t={t:.3f} s: the state overflowed over one control cycle of {dt:g} s "
+                "(the pendulum diverges exponentially between controls): shorten dt"
+            )
+            for record in (ts, cops, lambdas, omegas, solve_times, statuses, index):
+                record.pop()  # keep only the cycles whose end state is a number
+            break
         coms.append(c.copy())
         comds.append(v.copy())
     wall = time.perf_counter() - start
