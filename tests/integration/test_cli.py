@@ -217,3 +217,28 @@ def test_help_never_shows_an_empty_default(command, capsys):
     assert exc.value.code == 0
     text = " ".join(capsys.readouterr().out.split())
     assert "(default: )" not in text and "(default: None)" not in text and "(default: [])" not in text
+
+
+def test_2d_controller_runs_with_its_defaults(capsys, tmp_path):
+    assert main(["simulate", "--controller", "2d"]) == 0  # stops at rest, as the paper's benchmark
+    assert "came to rest       yes" in capsys.readouterr().out
+    assert main(["plan", "--controller", "2d", "-o", str(tmp_path / "plan.png")]) == 0
+    assert (tmp_path / "plan.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["simulate", "--dt", "10"], "shorter than one control cycle"),
+        (["simulate", "--push", "100", "1", "0", "0"], "before the end of the run"),
+        (["step", "--min-step-time", "1e308"], "--min-step-time"),
+    ],
+)
+def test_run_shape_errors_are_one_line(argv, match, capsys):
+    try:
+        code = main(argv)
+    except SystemExit as exc:  # argparse's own checks exit from the parser
+        code = exc.code
+    assert code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("vhip: error:") and match in err and "Traceback" not in err

@@ -206,3 +206,39 @@ def test_a_run_whose_state_overflows_ends_with_a_failure_not_nan():
     assert np.isfinite(result.com).all() and np.isfinite(result.comd).all()
     assert len(result.t) == len(result.cop) == len(result.com) - 1 == 0
     assert not result.metrics["came_to_rest"]
+
+
+def _paper_stabilizer():
+    from vhip.scenarios import push_recovery
+
+    sc = push_recovery()
+    return sc, vhip.Stabilizer3D(sc.contact, sc.target_height, *sc.lambda_bounds)
+
+
+def test_simulate_refuses_runs_shorter_than_a_cycle_and_late_pushes():
+    sc, ctrl = _paper_stabilizer()
+    with pytest.raises(vhip.ProblemError, match="shorter than one control cycle"):
+        vhip.simulate(ctrl, sc.com, sc.comd, dt=0.5, duration=0.2)
+    with pytest.raises(vhip.ProblemError, match="before the end of the run") as exc:
+        vhip.simulate(
+            ctrl, sc.com, sc.comd, dt=0.03, duration=1.0, pushes=[(0.5, [0.1, 0, 0]), (1.2, [0.1, 0, 0])]
+        )
+    assert exc.value.field == "pushes"
+    assert len(vhip.simulate(ctrl, sc.com, sc.comd, dt=0.03, duration=0.0).t) == 0  # an empty run stays valid
+
+
+def test_stop_at_rest_waits_for_pending_pushes():
+    sc, ctrl = _paper_stabilizer()
+    rest = sc.contact.position + np.array([0.0, 0.0, sc.target_height])
+    push = (1.0, [0.2, 0.0, 0.0])
+    result = vhip.simulate(ctrl, rest, np.zeros(3), dt=0.03, duration=4.0, pushes=[push], stop_at_rest=True)
+    assert result.t[-1] > 1.0  # it did not stop at rest before the push
+    assert np.linalg.norm(result.comd[-1]) < 0.05 and result.came_to_rest
+
+
+def test_step_time_is_bounded():
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.45, 0.1, 0], half_sizes=(0.12, 0.06))
+    with pytest.raises(vhip.ProblemError, match="min_step_time"):
+        vhip.StepStabilizer(stance, [target], target_height=0.8, lambda_min=0.981, lambda_max=19.62,
+                            min_step_time=1e308)  # fmt: skip

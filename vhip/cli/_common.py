@@ -58,6 +58,13 @@ class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescript
         return super()._expand_help(action)
 
 
+def paper_velocity(controller: str) -> tuple[float, float, float]:
+    """The paper's initial velocity in the world frame (without its lateral part for the 2D stabilizer)."""
+    vx, vy, vz = paper.VELOCITY
+    scenario = paper.push_recovery(velocity=(vx, 0.0 if controller == "2d" else vy, vz))
+    return tuple(float(x) for x in scenario.comd.round(6))  # type: ignore[return-value]
+
+
 def number(
     low: float | None = None, high: float | None = None, strict: bool = False
 ) -> Callable[[str], float]:

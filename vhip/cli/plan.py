@@ -9,7 +9,14 @@ import numpy as np
 from ..exceptions import NoSolutionFound, PlanError
 from ..scenarios import paper
 from ..viz.style import check_figure_path
-from ._common import add_model_arguments, check_model_options, contact_of, number, stabilizer_of
+from ._common import (
+    add_model_arguments,
+    check_model_options,
+    contact_of,
+    number,
+    paper_velocity,
+    stabilizer_of,
+)
 
 DESCRIPTION = """\
 Solve the capture problem of one state and draw its plan: lambda and omega^2 in s and in time, the
@@ -35,8 +42,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         nargs=3,
         type=number(),
         metavar=("VX", "VY", "VZ"),
-        default=tuple(sc.comd.round(6).tolist()),
-        help="CoM velocity [m/s] (the paper's push)",
+        default=None,
+        help=f"CoM velocity [m/s] (default: the paper's push, {paper_velocity('3d')}; with --controller 2d "
+        f"without its lateral part, {paper_velocity('2d')})",
     )
     parser.add_argument(
         "--closed-loop",
@@ -55,7 +63,8 @@ def run(args: argparse.Namespace) -> int:
 
     check_model_options(args)
     output = check_figure_path(args.output, "--output")
-    com, comd = np.array(args.com), np.array(args.comd)
+    com = np.array(args.com)
+    comd = np.array(args.comd if args.comd is not None else paper_velocity(args.controller))
     contact = contact_of(args)
     ctrl = stabilizer_of(args, contact)
     try:
@@ -64,7 +73,11 @@ def run(args: argparse.Namespace) -> int:
         raise PlanError(f"state is not capturable: {exc}") from None
     if controls.solution is None:
         raise PlanError("the CoM is at rest at its target: there is nothing to plan")
-    result = simulate(ctrl, com, comd, dt=0.03, duration=args.closed_loop) if args.closed_loop > 0 else None
+    result = (
+        simulate(ctrl, com, comd, dt=0.03, duration=args.closed_loop, stop_at_rest=args.controller == "2d")
+        if args.closed_loop > 0
+        else None
+    )  # 2d stops at rest: Problem 1 cannot hold it (see vhip simulate --help)
     save_plan_figure(controls, com, comd, controls.cop_gain, output, result=result, contact=contact,
                      gravity=ctrl.gravity)  # fmt: skip
     sol = controls.solution

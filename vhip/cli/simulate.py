@@ -20,6 +20,7 @@ from ._common import (
     contact_of,
     fmt,
     number,
+    paper_velocity,
     stabilizer_of,
     target_height,
 )
@@ -29,15 +30,10 @@ Closed-loop push recovery of the variable-height inverted pendulum.
 
 Default: the paper's scenario (Section V): a 1.4 m/s push (1.3 e_x + 0.2 e_y + 0.5 e_z in the frame of
 Fig. 1) absorbed on a tilted foothold with the paper's CoP gain k = 2. Vectors are in the world frame.
-With --controller 2d the default velocity drops its lateral part (Problem 1 is sagittal).
+With --controller 2d the default velocity drops its lateral part (Problem 1 is sagittal), and the
+run stops once at rest, as the paper's benchmark: with the CoP fixed at the contact point, Problem 1
+brings the CoM to rest but cannot hold it there.
 """
-
-
-def paper_velocity(controller: str) -> tuple[float, float, float]:
-    """The paper's initial velocity in the world frame (without its lateral part for the 2D stabilizer)."""
-    vx, vy, vz = paper.VELOCITY
-    scenario = paper.push_recovery(velocity=(vx, 0.0 if controller == "2d" else vy, vz))
-    return tuple(float(x) for x in scenario.comd.round(6))  # type: ignore[return-value]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -128,8 +124,10 @@ def run(args: argparse.Namespace) -> int:
     comd = np.array(args.velocity if args.velocity is not None else paper_velocity(args.controller))
     controller = stabilizer_of(args, contact, mass=args.mass)
     pushes = [(p[0], p[1:]) for p in args.push]
+    # Problem 1 keeps the CoP at the contact point, which cannot hold the rest state (README,
+    # findings): 2d runs stop at rest, as the paper's benchmark does.
     result = simulate(controller, com, comd, dt=args.dt, duration=args.duration, pushes=pushes,
-                      rest_tolerance=args.rest_tolerance)  # fmt: skip
+                      rest_tolerance=args.rest_tolerance, stop_at_rest=args.controller == "2d")  # fmt: skip
     print(summary(args, controller, result, comd))
     if args.json is not None:
         print(f"  saved              {result.save_json(args.json)}")

@@ -55,7 +55,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     ctl = parser.add_argument_group("stepping controller")
     ctl.add_argument(
-        "--min-step-time", type=number(0.0), default=0.0, help="shortest swing, lift-off to touchdown [s]"
+        "--min-step-time",
+        type=number(0.0, 10.0),
+        default=0.0,
+        help="shortest swing, lift-off to touchdown [s]",
     )
     ctl.add_argument(
         "--criterion", choices=("cost", "latest", "nearest"), default="cost", help="foothold choice"

@@ -31,7 +31,7 @@ from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
 from .controls import Controls
 from .stabilizer import DEFAULT_REST_TOLERANCE, StabilizerBase
 
-DEFAULT_PLANAR_TOLERANCE = 1e-6
+DEFAULT_PLANAR_TOLERANCE = 1e-4
 """Largest lateral speed [m/s] of a sagittal state."""
 
 
@@ -131,7 +131,7 @@ class Stabilizer2D(StabilizerBase):
                 "com",
                 c.tolist(),
                 "Problem 1 needs the CoM away from the contact point (omega_i = -xdot / x); "
-                "Stabilizer3D handles a push from right above it",
+                "Stabilizer3D (--controller 3d) handles a push from right above it",
             )
         ex0, ex1 = horizontal_axis(rx, ry, vx, vy, 0.0)
         xd, yd = to_frame(ex0, ex1, vx, vy)
@@ -140,7 +140,7 @@ class Stabilizer2D(StabilizerBase):
                 "comd",
                 v.tolist(),
                 f"lateral velocity {yd:.3g} m/s exceeds planar_tolerance {self.planar_tolerance:g}: "
-                "Problem 1 is sagittal; use Stabilizer3D",
+                "Problem 1 is sagittal; use Stabilizer3D (on the command line: --controller 3d)",
             )
         omega_i = xd / dist  # (19) with x = -dist
         if not omega_i > 0.0:

@@ -50,11 +50,12 @@ def simulate(
         com: Initial CoM position [m].
         comd: Initial CoM velocity [m/s].
         dt: Control period [s] (the paper's simulations use 0.03 s).
-        duration: Simulated time [s].
-        pushes: Velocity impulses: :class:`Push` objects or ``(time, delta_velocity)`` pairs.
+        duration: Simulated time [s]: 0, or at least one control cycle.
+        pushes: Velocity impulses: :class:`Push` objects or ``(time, delta_velocity)`` pairs,
+            each before the end of the run.
         rest_tolerance: Distance to the rest point counted as rest [m].
-        stop_at_rest: Stop as soon as the CoM is at rest (the paper's
-            benchmark stops at 2 mm from the rest point).
+        stop_at_rest: Stop as soon as the CoM is at rest and no push is
+            pending (the paper's benchmark stops at 2 mm from the rest point).
         rest_speed: Largest CoM speed [m/s] counted as rest; default
             ``rest_tolerance * sqrt(g / z_f)``, the speed of a LIPM converging
             from that distance (so that passing through the rest point fast
@@ -67,7 +68,8 @@ def simulate(
 
     Raises:
         ProblemError: A bad argument (naming it), including a run longer
-            than ``max_cycles`` cycles.
+            than ``max_cycles`` cycles, a duration shorter than one cycle, or
+            a push at or after the end of the run.
         StateError: A bad initial state.
     """
     if not isinstance(controller, Controller):
@@ -86,6 +88,12 @@ def simulate(
             "lengthen dt, shorten the run, or raise max_cycles",
         )
     nb_cycles = math.floor(ratio + 1e-9)
+    if duration > 0.0 and nb_cycles == 0:
+        raise ProblemError(
+            "duration",
+            duration,
+            f"is shorter than one control cycle (dt = {dt:g} s): lengthen it or shorten dt",
+        )
     c = check.vector3("com", com)
     v = check.vector3("comd", comd)
     rest_tolerance = check.real(
@@ -100,6 +108,15 @@ def simulate(
     if isinstance(pushes, (str, bytes)) or not hasattr(pushes, "__iter__"):
         raise ProblemError("pushes", pushes, "must be a sequence of (time [s], velocity change [m/s]) pushes")
     applied = sorted((as_push(p) for p in pushes), key=lambda p: p.time)
+    end = nb_cycles * dt
+    late = [p.time for p in applied if p.time >= end and nb_cycles > 0]
+    if late:
+        raise ProblemError(
+            "pushes",
+            late,
+            f"push times must be before the end of the run ({end:g} s = {nb_cycles} cycles of {dt:g} s): "
+            "lengthen the duration",
+        )
     pending = list(applied)
     contacts: list[Contact] = [controller.contact]
     ts: list[float] = []
@@ -121,7 +138,11 @@ def simulate(
         while pending and pending[0].time <= t:
             v = v + np.asarray(pending.pop(0).delta_velocity)
         comds[-1] = v.copy()
-        if stop_at_rest and is_at_rest(c - contact.position, v, heights, rest_tolerance, rest_speed):
+        if (
+            stop_at_rest
+            and not pending
+            and is_at_rest(c - contact.position, v, heights, rest_tolerance, rest_speed)
+        ):
             break
         try:
             controls = controller.compute(c, v)

@@ -33,6 +33,11 @@ class StepSetup(NamedTuple):
     min_step_time: float
 
 
+MAX_STEP_TIME = 10.0
+"""Largest ``min_step_time`` accepted [s]: a swing longer than this is no step (and the cycle
+counts derived from it stay small integers)."""
+
+
 def setup(
     target_height: Any,
     lambda_min: Any,
@@ -46,11 +51,11 @@ def setup(
     Raises:
         ProblemError: A bad bound, height, grid size or gravity (see
             :class:`vhip.ProblemLimits`), a rest stiffness g / z_f outside the
-            bounds, or a negative or non-finite ``min_step_time``.
+            bounds, or a ``min_step_time`` outside [0, :data:`MAX_STEP_TIME`].
     """
     limits = ProblemLimits(lambda_min, lambda_max, target_height, nb_steps, gravity)
     check_rest_height(limits)
-    step = check.nonnegative("min_step_time", min_step_time, unit="s")
+    step = check.real("min_step_time", min_step_time, low=0.0, high=MAX_STEP_TIME, unit="s")
     return StepSetup(limits, step)
 
 
