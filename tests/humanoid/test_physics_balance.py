@@ -108,6 +108,11 @@ def test_too_large_a_push_is_a_fall_not_an_exception(one_foot):
         ["--physics", "--json", "out.txt"],
         ["--physics", "--scenario", "tilted", "--push", "0.1", "0"],
         ["--physics", "--frame-png", "frame.jpg"],
+        ["--push", "0.3", "0"],  # physics options without --physics
+        ["--controller", "dcm"],
+        ["--torque-limit", "150"],
+        ["--quick"],
+        ["--study", "/proc/no-such-folder"],  # checked before the study's minutes of work
     ],
 )
 def test_bad_options_exit_2_before_simulating(argv, tmp_path):

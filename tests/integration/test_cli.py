@@ -242,3 +242,14 @@ def test_run_shape_errors_are_one_line(argv, match, capsys):
     assert code == 2
     err = capsys.readouterr().err
     assert err.startswith("vhip: error:") and match in err and "Traceback" not in err
+
+
+def test_a_missing_plot_extra_is_reported_before_the_work(monkeypatch, tmp_path, capsys):
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import matplotlib now raises ImportError
+    monkeypatch.setattr("vhip.analysis.compare.run_comparison", lambda **_: pytest.fail("compare ran"))
+    assert main(["compare", "--quick", "--out", str(tmp_path)]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("vhip: error:") and 'pip install "vhip[plot]"' in err
+    assert main(["simulate", "--plot", str(tmp_path / "run.png")]) == 2
+    assert "matplotlib" in capsys.readouterr().err
+    assert not (tmp_path / "compare.json").exists()

@@ -50,3 +50,13 @@ def test_bad_options_exit_2(argv, capsys):
 def test_grid_of_candidates(capsys):
     assert main(["step", "--speed", "1.0", "--grid", "3", "3", "--lateral", "0.1"]) == 0
     assert "9 candidate(s)" in capsys.readouterr().out
+
+
+def test_staircase_is_walked_with_the_default_duration_and_refuses_scene_options(capsys):
+    from vhip.cli import main
+
+    assert main(["step", "--staircase", "regular"]) == 0
+    out = capsys.readouterr().out
+    assert "steps taken        11" in out and "came to rest       yes" in out
+    assert main(["step", "--staircase", "regular", "--distance", "0.3"]) == 2
+    assert "--distance" in capsys.readouterr().err

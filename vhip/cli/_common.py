@@ -58,6 +58,20 @@ class HelpFormatter(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescript
         return super()._expand_help(action)
 
 
+def require_plot_extra(video: str | None = None) -> None:
+    """Check the ``plot`` extra before any work when figures (and a video) will be written.
+
+    Raises:
+        MissingDependency: matplotlib, or the video encoder for ``video``'s format, is missing.
+    """
+    from .._optional import require
+
+    require("matplotlib")
+    if video is not None:
+        require("imageio")
+        require("imageio_ffmpeg" if str(video).lower().endswith(".mp4") else "PIL")
+
+
 def paper_velocity(controller: str) -> tuple[float, float, float]:
     """The paper's initial velocity in the world frame (without its lateral part for the 2D stabilizer)."""
     vx, vy, vz = paper.VELOCITY

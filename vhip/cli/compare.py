@@ -8,7 +8,7 @@ import os
 
 from .. import _validation as check
 from ..viz.video import check_output
-from ._common import write_text
+from ._common import require_plot_extra, write_text
 
 DESCRIPTION = """\
 Run every controller in closed loop on the stepping scenario, a capture-region map and a push sweep;
@@ -42,6 +42,7 @@ def run(args: argparse.Namespace) -> int:
     out = check.output_folder("--out", args.out)
     for name in OUTPUTS:  # every file this command writes, checked before the long run
         check_output(os.path.join(out, name), (os.path.splitext(name)[1],), "--out")
+    require_plot_extra()  # the figures come after minutes of runs
     results = run_comparison(quick=args.quick)
     write_text(os.path.join(out, "compare.json"), json.dumps(results))
     write_text(os.path.join(out, "compare.md"), results["markdown"])

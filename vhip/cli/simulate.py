@@ -21,6 +21,7 @@ from ._common import (
     fmt,
     number,
     paper_velocity,
+    require_plot_extra,
     stabilizer_of,
     target_height,
 )
@@ -101,6 +102,8 @@ def check_outputs(args: argparse.Namespace) -> None:
         check_output(args.json, (".json",), "--json")
     if args.plot is not None:
         check_output(args.plot, FIGURE_FORMATS, "--plot")
+    if args.plot is not None or args.animate is not None:
+        require_plot_extra(args.animate)
     if args.animate is not None:
         check_output(args.animate, VIDEO_FORMATS, "--animate")
         frames = math.floor(args.duration * args.fps + 1e-9) + 1

@@ -12,10 +12,11 @@ from typing import Any
 
 import numpy as np
 
+from ..exceptions import ProblemError
 from ..viz.style import FIGURE_FORMATS
 from ..viz.video import FORMATS as VIDEO_FORMATS
 from ..viz.video import check_output
-from ._common import count, fmt, number
+from ._common import count, fmt, number, require_plot_extra
 
 DESCRIPTION = """\
 Push recovery with one step of the variable-height inverted pendulum (T-RO 2019 one-step model,
@@ -65,7 +66,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     ctl.add_argument("--nb-steps", type=count(2, 1000), default=10, help="grid size N")
     ctl.add_argument("--dt", type=number(0.0, strict=True), default=0.03, help="control period [s]")
-    ctl.add_argument("--duration", type=number(0.0, strict=True), default=5.0, help="simulated time [s]")
+    ctl.add_argument(
+        "--duration",
+        type=number(0.0, 600.0, strict=True),
+        default=None,
+        help=f"simulated time [s] (default {DURATION:g}; with --staircase, {SECONDS_PER_STEP:g} s per step "
+        f"+ {DURATION:g} s, enough to walk it)",
+    )
     ctl.add_argument(
         "--staircase", choices=("regular", "elliptic"), default=None, help="walk a capture-walkgen staircase"
     )
@@ -84,6 +91,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     out.add_argument("--study", action="store_true", help="print the stepping notes' table (minutes)")
 
 
+DURATION = 5.0
+"""Default simulated time [s] of a step scenario (and the rest time added to a staircase walk)."""
+SECONDS_PER_STEP = 2.0
+"""Simulated time [s] allowed per step of a staircase by default (the walks take 1.3-1.6 s per step)."""
+
+_SCENE_DEFAULTS = {"distance": 0.45, "rise": 0.0, "lateral": 0.0, "speed": 1.2, "grid": None, "scenario": "B"}
+
+
+def check_scene(args: argparse.Namespace) -> None:
+    """Refuse scene options that a staircase walk would ignore (ProblemError naming them)."""
+    if not args.staircase:
+        return
+    given = [f"--{name}" for name, default in _SCENE_DEFAULTS.items() if getattr(args, name) != default]
+    if given:
+        raise ProblemError(
+            ", ".join(given),
+            [getattr(args, g[2:]) for g in given],
+            "not used with --staircase (its contacts are fixed)",
+        )
+
+
 def check_outputs(args: argparse.Namespace) -> None:
     """Check every output path before any work (RenderError naming the option)."""
     if args.json:
@@ -93,6 +121,8 @@ def check_outputs(args: argparse.Namespace) -> None:
             check_output(getattr(args, option), FIGURE_FORMATS, f"--{option}")
     if args.animate:
         check_output(args.animate, VIDEO_FORMATS, "--animate")
+    if args.plot or args.map or args.animate:
+        require_plot_extra(args.animate or None)
 
 
 def _limits() -> dict[str, float]:
@@ -134,6 +164,7 @@ def run(args: argparse.Namespace) -> int:
     from ..stepping import StepStabilizer, one_step_codes
 
     check_outputs(args)
+    check_scene(args)
     if args.study:
         print(study.format_table(study.table(show=True)))
         return 0
@@ -154,7 +185,10 @@ def run(args: argparse.Namespace) -> int:
             **limits,
         )
     pushes = [(p[0], p[1:]) for p in args.push]
-    result = simulate(controller, com, comd, dt=args.dt, duration=args.duration, pushes=pushes)
+    duration = args.duration
+    if duration is None:
+        duration = DURATION + (SECONDS_PER_STEP * len(candidates) if walk else 0.0)
+    result = simulate(controller, com, comd, dt=args.dt, duration=duration, pushes=pushes)
     m = result.metrics
     lines = [
         f"vhip step: {'staircase ' + args.staircase if walk else 'scenario ' + args.scenario}, "

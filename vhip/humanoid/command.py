@@ -17,6 +17,7 @@ import sys
 from collections.abc import Sequence
 
 from ..exceptions import VHIPError
+from .errors import HumanoidOptionError
 from .kinematic import DURATION, IK_SUBSTEPS
 
 
@@ -98,7 +99,24 @@ def run(args: argparse.Namespace) -> int:
         MissingDependency: A dependency is missing (naming the extra).
     """
     progress = False if getattr(args, "no_progress", False) else None
-    if getattr(args, "physics", False) or getattr(args, "study", None):
+    physics = getattr(args, "physics", False) or getattr(args, "study", None)
+    if getattr(args, "quick", False) and not getattr(args, "study", None):
+        raise HumanoidOptionError("--quick: only applies to --study DIR")
+    if not physics:
+        physics_only = {
+            "--push": getattr(args, "push", None) is not None,
+            "--push-time": getattr(args, "push_time", None) is not None,
+            "--torque-limit": getattr(args, "torque_limit", None) is not None,
+            "--support": getattr(args, "support", "one") != "one",
+            "--controller": getattr(args, "controller", "vhip") != "vhip",
+            "--scenario": getattr(args, "scenario", "flat") != "flat",
+        }
+        given = [name for name, used in physics_only.items() if used]
+        if given:
+            raise HumanoidOptionError(
+                f"{', '.join(given)}: only with --physics (or --study DIR), not in the kinematic demo"
+            )
+    if physics:
         from .physics.command import run_physics
 
         return run_physics(args, progress)

@@ -315,8 +315,15 @@ def figure(cells: list[Cell], path: str) -> str:
 
 def run_study_command(args: Any, progress: bool | None) -> int:
     """``vhip humanoid --study DIR [--quick] [--torque-limit NM]``."""
+    from ..._validation import output_folder
+    from ...exceptions import RenderError
+    from ..errors import HumanoidOptionError
     from ..render_video import offscreen_gl
 
+    try:
+        output_folder("--study", args.study)  # before the study: it takes minutes
+    except RenderError as exc:
+        raise HumanoidOptionError(str(exc)) from None
     offscreen_gl()
     cells = study(
         quick=getattr(args, "quick", False),
