@@ -49,6 +49,7 @@ def plot_saturation(runs: Sequence[SaturationRun], contact: Contact, axes: Any =
         z_rise = 100.0 * (com[:, 2].max() - com[0, 2])
         z_drop = 100.0 * (com[:, 2].min() - com[0, 2])
         change = z_rise if z_rise >= -z_drop else z_drop
+        change = 0.0 if abs(change) < 0.05 else change  # no "-0.0 cm"
         label = f"d = {run.distance:.3f} m (height {change:+.1f} cm)"
         ax_com.plot(com[:, 0], com[:, 2], color=color, lw=1.6, label=label)
         ax_com.plot(com[0, 0], com[0, 2], "o", color=color, ms=4)
@@ -59,6 +60,7 @@ def plot_saturation(runs: Sequence[SaturationRun], contact: Contact, axes: Any =
     _draw_sole(ax_sole, contact)
     ax_com.plot([], [], "o", color="tab:red", mec="k", mew=0.5, label="initial CoP (below)")
     ax_com.set_ylabel("CoM height z [m]")
+    ax_com.set_xlabel("CoM x [m]")
     ax_sole.set_ylabel("z [m]")
     ax_sole.set_xlabel("x [m]")
     x_sole = np.asarray(contact.world_vertices)[:, 0]

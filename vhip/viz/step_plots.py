@@ -24,6 +24,8 @@ from .animation import animate_run
 from .run_plots import check_result
 from .style import COLORS, bounds_lines, check_figure_path, figure
 
+MAX_LEGEND_SUPPORTS = 4
+"""Supports named one by one in the legend of a stepping figure (more: one entry for all)."""
 SUPPORT_COLORS = ("tab:red", "tab:purple", "tab:brown", "tab:pink", "tab:olive", "tab:cyan")
 
 
@@ -51,15 +53,22 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
     """Save the figure of a stepping run (module docstring); returns the path."""
     check_result(result)
     path = check_figure_path(path)
+    from matplotlib.ticker import MaxNLocator
+
     fig = figure((12.0, 7.5))
     grid = fig.add_gridspec(3, 2, width_ratios=(1.2, 1.0))
     top = fig.add_subplot(grid[:2, 0])
     side = fig.add_subplot(grid[2, 0])
     _draw_feet_top(top, result.contacts)
     top.plot(result.com[:, 0], result.com[:, 1], color=COLORS["com"], lw=1.8, label="CoM ground track")
-    for k in np.unique(result.contact_index):
+    supports = np.unique(result.contact_index)
+    for n, k in enumerate(supports):
         sel = result.contact_index == k
-        top.plot(*result.cop[sel, :2].T, ".", color=_support_color(int(k)), ms=4, label=f"CoP on contact {k}")
+        if len(supports) <= MAX_LEGEND_SUPPORTS:
+            label = f"CoP on contact {k}"
+        else:  # one entry for the whole walk: the colours follow the support
+            label = "CoP (coloured by support)" if n == 0 else None
+        top.plot(*result.cop[sel, :2].T, ".", color=_support_color(int(k)), ms=4, label=label)
     top.plot(*result.rest_point[:2], "*", color="k", ms=10, label="rest point")
     top.set_aspect("equal", adjustable="datalim")
     top.set_xlabel("x [m]")
@@ -83,6 +92,11 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
     ax_h.plot(t, result.com[: len(t), 2] - heights, color=COLORS["com"], label="CoM above the support point")
     bounds_lines(ax_h, *result.rest_heights, "target height")
     ax_h.set_ylabel("height [m]")
+    ax_h.ticklabel_format(axis="y", useOffset=False)
+    low, high = ax_h.get_ylim()
+    if high - low < 0.02:  # a constant height: show +-1 cm, not round-off
+        middle = 0.5 * (low + high)
+        ax_h.set_ylim(middle - 0.01, middle + 0.01)
     ax_l = fig.add_subplot(grid[1, 1], sharex=ax_h)
     ax_l.step(t, result.lambda_i, where="post", color=COLORS["lambda"], label=r"$\lambda$")
     bounds_lines(ax_l, *result.lambda_bounds, "bounds")
@@ -90,6 +104,7 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
     ax_s = fig.add_subplot(grid[2, 1], sharex=ax_h)
     ax_s.step(t, result.contact_index, where="post", color="k", label="support index")
     ax_s.set_ylabel("support")
+    ax_s.yaxis.set_major_locator(MaxNLocator(integer=True))
     ax_s.set_xlabel("time [s]")
     for ax in (ax_h, ax_l, ax_s):
         for td in touchdowns(result):
