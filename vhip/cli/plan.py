@@ -39,6 +39,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--comd",
+        "--velocity",
+        dest="comd",
         nargs=3,
         type=number(),
         metavar=("VX", "VY", "VZ"),

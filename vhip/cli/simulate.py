@@ -51,6 +51,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     state.add_argument(
         "--velocity",
+        "--comd",
+        dest="velocity",
         nargs=3,
         type=number(),
         metavar=("VX", "VY", "VZ"),
