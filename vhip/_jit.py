@@ -46,6 +46,7 @@ KERNEL_GROUPS: dict[str, tuple[str, ...]] = {
     "core": (
         "vhip.model.pendulum",
         "vhip.model.frame",
+        "vhip.model.roots",
         "vhip.problem.boundedness",
         "vhip.problem.polytope",
         "vhip.problem.timing",

@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from .._jit import jit, warmup
+from ..model.roots import illinois_update, secant_point
 from ..problem.boundedness import boundedness_residual_scaled
 from ..problem.polytope import extreme_points, fill_rows, linear_status
 from ..problem.status import Code
@@ -177,21 +178,12 @@ def _family_root(lo, hi, a, b, family, s, delta, zg, zdg, target, phi):
     side = 0
     if f_lo != 0.0 and f_hi != 0.0:
         for _ in range(80):
-            x = (t_lo * f_hi - t_hi * f_lo) / (f_hi - f_lo)
+            x = secant_point(t_lo, f_lo, t_hi, f_hi)
             _family_profile(lo, hi, a, b, x, rest, family, phi)
             f = _residual(phi, delta, zg, zdg, target)
             if abs(f) <= ROOT_TOLERANCE or t_hi - t_lo <= 1e-15 * (1.0 + abs(t_hi)):
                 break
-            if f > 0.0:
-                t_lo, f_lo = x, f
-                if side == 1:
-                    f_hi *= 0.5
-                side = 1
-            else:
-                t_hi, f_hi = x, f
-                if side == -1:
-                    f_lo *= 0.5
-                side = -1
+            t_lo, f_lo, t_hi, f_hi, side = illinois_update(x, f, t_lo, f_lo, t_hi, f_hi, side)
     _family_profile(lo, hi, a, b, x, rest, family, phi)
     return True
 
@@ -287,21 +279,12 @@ def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff):
                 for _ in range(80):
                     if f_hi == f_lo:
                         break
-                    p = (t_lo * f_hi - t_hi * f_lo) / (f_hi - f_lo)
+                    p = secant_point(t_lo, f_lo, t_hi, f_hi)
                     _split_profile(lo, hi, a, b, p, top, True, phi)
                     f = _residual(phi, delta, zg, zdg, target)
                     if abs(f) <= ROOT_TOLERANCE or t_hi - t_lo <= 1e-15 * (1.0 + abs(t_hi)):
                         break
-                    if f > 0.0:
-                        t_lo, f_lo = p, f
-                        if side == 1:
-                            f_hi *= 0.5
-                        side = 1
-                    else:
-                        t_hi, f_hi = p, f
-                        if side == -1:
-                            f_lo *= 0.5
-                        side = -1
+                    t_lo, f_lo, t_hi, f_hi, side = illinois_update(p, f, t_lo, f_lo, t_hi, f_hi, side)
                 if f > ROOT_TOLERANCE:
                     p = t_hi
             _split_profile(lo, hi, a, b, p, top, True, phi)
@@ -356,22 +339,13 @@ def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
     side = 0
     f = f_hi
     for _ in range(100):
-        t = (t_lo * f_hi - t_hi * f_lo) / (f_hi - f_lo)
+        t = secant_point(t_lo, f_lo, t_hi, f_hi)
         for i in range(n):
             out[i] = phi_a[i] + t * (phi_b[i] - phi_a[i])
         f = _residual(out, delta, zg, zdg, target)
         if abs(f) <= ROOT_TOLERANCE or t_hi - t_lo < 1e-16:
             break
-        if f > 0.0:
-            t_lo, f_lo = t, f
-            if side == 1:
-                f_hi *= 0.5
-            side = 1
-        else:
-            t_hi, f_hi = t, f
-            if side == -1:
-                f_lo *= 0.5
-            side = -1
+        t_lo, f_lo, t_hi, f_hi, side = illinois_update(t, f, t_lo, f_lo, t_hi, f_hi, side)
     return f
 
 
@@ -583,20 +557,11 @@ def _pattern_time(lo, hi, pat, a, b, s, delta, zg, zdg, target, beta, phi):
     side = 0
     if f_lo != 0.0 and f_hi != 0.0:
         for _ in range(80):
-            x = (t_lo * f_hi - t_hi * f_lo) / (f_hi - f_lo)
+            x = secant_point(t_lo, f_lo, t_hi, f_hi)
             f = _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi)
             if abs(f) <= ROOT_TOLERANCE or t_hi - t_lo <= 1e-15 * (1.0 + abs(t_hi)):
                 break
-            if f > 0.0:
-                t_lo, f_lo = x, f
-                if side == 1:
-                    f_hi *= 0.5
-                side = 1
-            else:
-                t_hi, f_hi = x, f
-                if side == -1:
-                    f_lo *= 0.5
-                side = -1
+            t_lo, f_lo, t_hi, f_hi, side = illinois_update(x, f, t_lo, f_lo, t_hi, f_hi, side)
     _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi)
     t, _ = switch_time(phi, s, beta)
     return t

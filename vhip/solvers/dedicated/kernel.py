@@ -29,6 +29,7 @@ import math
 import numpy as np
 
 from ..._jit import jit, warmup
+from ...model.roots import illinois_update, secant_point
 from ...problem.boundedness import (
     boundedness_residual_scaled,
     packed_grid,
@@ -188,22 +189,13 @@ def _root_on_segment(phi_a, phi_b, delta, alpha, beta, out, tolerance, max_iter)
     side = 0
     h = h_hi
     for _ in range(max_iter):
-        t = (t_lo * h_hi - t_hi * h_lo) / (h_hi - h_lo)
+        t = secant_point(t_lo, h_lo, t_hi, h_hi)
         for i in range(n + 1):
             out[i] = phi_a[i] + t * (phi_b[i] - phi_a[i])
         h = boundedness_residual_scaled(out, delta, alpha, beta)
         if abs(h) <= tolerance or t_hi - t_lo < 1e-16:
             break
-        if h > 0.0:
-            t_lo, h_lo = t, h
-            if side == 1:
-                h_hi *= 0.5
-            side = 1
-        else:
-            t_hi, h_hi = t, h
-            if side == -1:
-                h_lo *= 0.5
-            side = -1
+        t_lo, h_lo, t_hi, h_hi, side = illinois_update(t, h, t_lo, h_lo, t_hi, h_hi, side)
     return h
 
 
