@@ -8,7 +8,7 @@ starts at (0, 0, 0.8) m moving along +x):
 * ``"A"``: the stance foot 0.35 m ahead of the CoM, the foothold ``d`` ahead of the stance foot.
 
 ``python -m vhip.analysis.stepping`` (or ``vhip step --study``) prints the
-tables of STEPPING_STATUS.md.
+tables of docs/notes/stepping.md.
 """
 
 from __future__ import annotations
@@ -333,7 +333,7 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
 
 
 def main(argv: list[str] | None = None) -> None:  # pragma: no cover - a study, run by hand
-    """``python -m vhip.analysis.stepping [--bench]``: the tables of STEPPING_STATUS.md (or the timings)."""
+    """``python -m vhip.analysis.stepping [--bench]``: the tables of docs/notes/stepping.md (or the timings)."""
     import sys
 
     args = sys.argv[1:] if argv is None else argv

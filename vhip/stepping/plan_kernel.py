@@ -22,7 +22,7 @@ r"""Compiled one-step plan for one (stance, landing) pair: cost-optimal profile,
    takes, between the two profiles, the first blend (stiffnesses mixed linearly,
    then :math:`h = 0` restored along the polytope's extreme points at its
    :math:`\omega_i`) whose latest step reaches :math:`T` is the plan
-   (bisection). Its cost is an upper bound of the optimum (see STEPPING_STATUS.md
+   (bisection). Its cost is an upper bound of the optimum (see docs/notes/stepping.md
    for the measured gap to IPOPT).
 4. **Takeoff CoP** :math:`\mathbf{r}_i = \mathbf{r}_f + (\boldsymbol{\xi} -
    \mathbf{r}_f) / (1 - \alpha)`, lifted onto the stance plane.

@@ -43,7 +43,7 @@ SETTLE_TIME = 0.2
 PUSH_TIME = 1.0
 DURATION = 4.0
 #: Rest CoM height above the soles [m]: the push-limit optimum of the actuation-limited plan
-#: (lower: the knee cannot hold the rest stiffness; higher: smaller CoP region; HUMANOID_STATUS.md).
+#: (lower: the knee cannot hold the rest stiffness; higher: smaller CoP region; docs/notes/humanoid.md).
 TARGET_HEIGHT = 0.83
 #: Pelvis and chest roll of the one-foot pose [rad]: leaning over the stance leg unloads its hip roll.
 ONE_FOOT_ROLLS = (0.1, 0.3)
