@@ -333,7 +333,7 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
 
 
 def main(argv: list[str] | None = None) -> None:  # pragma: no cover - a study, run by hand
-    """``python -m vhip.analysis.stepping [--bench]``: the tables of docs/notes/stepping.md (or the timings)."""
+    """``python -m vhip.analysis.stepping [--bench]``: the tables of docs/notes/stepping.md (or timings)."""
     import sys
 
     args = sys.argv[1:] if argv is None else argv
