@@ -28,7 +28,10 @@ for _ in range(100):
     # send controls.cop [m], controls.lambda_i [s^-2] and controls.contact_force [N] to the robot
     com, comd = vhip.integrate(com, comd, controls.cop, controls.lambda_i, 0.03, g)
     cycles += 1
-print(f"after {cycles} cycles: CoM {com.round(4)}, speed {np.linalg.norm(comd):.4f} m/s")
 print(
-    f"last cycle: {controls.status}, CoP {controls.cop.round(4)} m, force {controls.contact_force.round(1)} N"
+    f"after {cycles} cycles: CoM {com.round(4) + 0.0}, speed {np.linalg.norm(comd):.4f} m/s"
+)  # + 0.0: no -0.
+print(
+    f"last cycle: {controls.status}, CoP {controls.cop.round(4) + 0.0} m, "
+    f"force {controls.contact_force.round(1) + 0.0} N"
 )

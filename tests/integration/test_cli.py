@@ -253,3 +253,22 @@ def test_a_missing_plot_extra_is_reported_before_the_work(monkeypatch, tmp_path,
     assert main(["simulate", "--plot", str(tmp_path / "run.png")]) == 2
     assert "matplotlib" in capsys.readouterr().err
     assert not (tmp_path / "compare.json").exists()
+
+
+def test_a_state_the_2d_controller_cannot_act_on_is_a_one_line_error(capsys):
+    argv = [
+        "simulate",
+        "--controller",
+        "2d",
+        "--contact-rpy",
+        "0",
+        "-0.2",
+        "0.8",
+        "--velocity",
+        "0.8",
+        "0",
+        "0",
+    ]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("vhip: error:") and "sagittal" in err and "--controller 3d" in err

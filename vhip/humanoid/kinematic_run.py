@@ -137,7 +137,7 @@ def format_metrics(m: dict[str, Any]) -> str:
     lines = [
         f"vhip humanoid: JVRC-1 ({m['mass']:.1f} kg, nv {m['nv']}), Stabilizer3D + pink IK "
         f"({m['qp_solver']}), {m['ik_steps']} IK steps of {m['ik_period'] * 1e3:.1f} ms",
-        f"  initial CoM        {np.round(m['initial_com'], 3).tolist()} m, "
+        f"  initial CoM        {(np.round(m['initial_com'], 3) + 0.0).tolist()} m, "
         f"speed {m['initial_speed']:.2f} m/s",
         f"  came to rest       {rest} (target height {m['target_height']:.2f} m)",
         f"  CoM tracking       RMS {m['com_error_rms'] * 1e3:.3f} mm, max {m['com_error_max'] * 1e3:.3f} mm",
