@@ -70,10 +70,10 @@ class HumanoidTrajectory:
         return np.clip(np.searchsorted(self.t, times - 0.5 * (self.t[1] - self.t[0])), 0, len(self.t) - 1)
 
 
-def sole_errors(robot: Robot, q: NDArray, contact: Contact) -> tuple[float, float]:
-    """Position error [m] and orientation error [rad] of the stance sole with respect to the contact."""
+def sole_errors(robot: Robot, q: NDArray, contact: Contact, sole: str = STANCE_SOLE) -> tuple[float, float]:
+    """Position error [m] and orientation error [rad] of a sole (default the stance one) on a contact."""
     pin = require("pinocchio")
-    p, R = robot.frame_pose(q, STANCE_SOLE)
+    p, R = robot.frame_pose(q, sole)
     angle = np.linalg.norm(pin.log3(contact.rotation.T @ R))
     return float(np.linalg.norm(p - contact.position)), float(angle)
 

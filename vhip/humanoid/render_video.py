@@ -10,7 +10,7 @@ foothold). Frames go to :class:`vhip.viz.video.VideoWriter`.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -276,41 +276,94 @@ def render_video(
         RenderError: No OpenGL context offscreen, or the encoder failed.
     """
     offscreen_gl()
-    mujoco = require("mujoco")
+    require("mujoco")
     contact = trajectory.contact
     model, names = mocap_model(robot, contact)
-    data = mujoco.MjData(model)
     mid = 0.5 * (trajectory.com_ref[0] + contact.position)
     renderer = OffscreenRenderer(model, width, height, (mid[0], mid[1], 0.62))
-    mocap_ids = [model.body(name).mocapid[0] for name in names]
     indices = trajectory.sample(fps)
     png_index = frame_index(trajectory.t[indices], frame_time) if frame_png is not None else -1
     polygon = contact.world_vertices + 0.002 * contact.normal
     err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
     trail_step = max(1, len(trajectory.t) // 120)
+    overlays = (
+        Overlay(
+            polygon=polygon,
+            cop=trajectory.cop[k],
+            com=trajectory.com[k],
+            trail=trajectory.com_ref[0:k:trail_step],
+            caption=[
+                f"JVRC-1 push recovery (vhip Stabilizer3D + whole-body IK)   t = {trajectory.t[k]:.2f} s",
+                f"CoM tracking error {err[k] * 1e3:.2f} mm   stiffness {trajectory.lambda_[k]:.1f} s^-2",
+                "red: CoP   green: CoM   black: pendulum leg   yellow: contact polygon",
+            ],
+        )
+        for k in indices
+    )
+    return render_frames(
+        robot,
+        model,
+        names,
+        renderer,
+        trajectory.q[indices],
+        overlays,
+        path,
+        fps,
+        progress,
+        frame_png,
+        png_index,
+    )
+
+
+def render_frames(
+    robot: Robot,
+    model: Any,
+    names: Sequence[str],
+    renderer: OffscreenRenderer,
+    configurations: NDArray[np.float64],
+    overlays: Iterable[Overlay],
+    path: str | None,
+    fps: float,
+    progress: bool | None = None,
+    frame_png: str | None = None,
+    png_index: int = -1,
+) -> int:
+    """Render configurations (one per frame) with their overlays to a video; closes ``renderer``.
+
+    Args:
+        robot: The robot model.
+        model, names: The MuJoCo model of :func:`mocap_model` and its mocap body names.
+        renderer: An :class:`OffscreenRenderer` of ``model`` (closed on return).
+        configurations: Pinocchio configurations, one per frame.
+        overlays: One :class:`Overlay` per frame.
+        path: Output video path (None: only ``frame_png``).
+        fps: Frame rate [Hz].
+        progress: Show a progress bar (None: on a terminal only).
+        frame_png, png_index: Also save frame number ``png_index`` as PNG there (None: no).
+
+    Returns:
+        Number of frames rendered.
+
+    Raises:
+        RenderError: The encoder failed.
+    """
+    mujoco = require("mujoco")
+    data = mujoco.MjData(model)
+    mocap_ids = [model.body(name).mocapid[0] for name in names]
+    count = len(configurations)
     writer = VideoWriter(path, fps) if path is not None else None
     try:
-        for n, k in enumerate(progress_bar(indices, total=len(indices), desc="video", enabled=progress)):
-            for mocap, placement in zip(mocap_ids, mesh_placements(robot, trajectory.q[k]), strict=True):
+        frames = zip(configurations, overlays, strict=True)
+        for n, (q, overlay) in enumerate(progress_bar(frames, total=count, desc="video", enabled=progress)):
+            for mocap, placement in zip(mocap_ids, mesh_placements(robot, q), strict=True):
                 data.mocap_pos[mocap] = placement.translation
                 rotation = np.ascontiguousarray(placement.rotation).flatten()
                 mujoco.mju_mat2Quat(data.mocap_quat[mocap], rotation)
             mujoco.mj_kinematics(model, data)
-            overlay = Overlay(
-                polygon=polygon,
-                cop=trajectory.cop[k],
-                com=trajectory.com[k],
-                trail=trajectory.com_ref[0:k:trail_step],
-                caption=[
-                    f"JVRC-1 push recovery (vhip Stabilizer3D + whole-body IK)   t = {trajectory.t[k]:.2f} s",
-                    f"CoM tracking error {err[k] * 1e3:.2f} mm   stiffness {trajectory.lambda_[k]:.1f} s^-2",
-                    "red: CoP   green: CoM   black: pendulum leg   yellow: contact polygon",
-                ],
-            )
             image = renderer.render(data, overlay)
             if writer is not None:
                 writer.write(image)
-            if n == png_index:
+            if n == png_index and frame_png is not None:
                 write_png(frame_png, image)
     except BaseException:
         if writer is not None:
@@ -320,7 +373,7 @@ def render_video(
         renderer.close()
     if writer is not None:
         writer.close()
-    return len(indices)
+    return count
 
 
 __all__ = [
@@ -335,6 +388,7 @@ __all__ = [
     "mesh_alpha",
     "mocap_model",
     "offscreen_gl",
+    "render_frames",
     "render_video",
     "write_png",
 ]

@@ -83,6 +83,51 @@ def seed_configuration(robot: Robot, com: NDArray, heading: float) -> NDArray:
     return q
 
 
+def solve_pose(
+    robot: Robot,
+    contact: Contact,
+    com: NDArray,
+    heading: float,
+    free_pose: tuple[NDArray, NDArray],
+    tolerance: float = 1e-6,
+    max_iterations: int = 400,
+) -> IKTasks:
+    """Whole-body pose with the stance sole on ``contact`` and the CoM at ``com`` [m], by IK.
+
+    Starts from :func:`seed_configuration` and iterates the IK (position limits only) until the
+    CoM and the stance sole are within ``tolerance`` [m] of their targets; the free sole aims at
+    ``free_pose`` (position [m], rotation). The posture task then targets the solved pose.
+
+    Returns:
+        The IK tasks, their configuration at the solved pose.
+
+    Raises:
+        IKError: The pose did not converge (within 1e-4 m).
+    """
+    q = seed_configuration(robot, com, heading)
+    tasks = IKTasks(robot, q, heading)
+    tasks.set_targets(com, contact, free_pose)
+    tasks.posture.set_target(q)
+    posture_cost = tasks.posture.cost
+    tasks.posture.cost = 1e-2 * posture_cost  # the seed is only a rough guess
+    err = math.inf
+    for _ in range(max_iterations):
+        tasks.step(0.1, velocity_limits=False)
+        p, R = robot.frame_pose(tasks.q, STANCE_SOLE)
+        err = max(
+            float(np.linalg.norm(robot.com(tasks.q) - com)),
+            float(np.linalg.norm(p - contact.position)),
+            float(np.linalg.norm(R - contact.rotation)),
+        )
+        if err < tolerance:
+            break
+    if err > 1e-4:
+        raise IKError(f"initial pose not reached (error {err:.2e} m): target height too high?")
+    tasks.posture.set_target(tasks.q.copy())
+    tasks.posture.cost = posture_cost
+    return tasks
+
+
 def build_scenario(
     robot: Robot,
     target_height: float = TARGET_HEIGHT,
@@ -111,30 +156,9 @@ def build_scenario(
     heading = float(math.atan2(contact.rotation[1, 0], contact.rotation[0, 0]))  # foot yaw
     com_start = base.com
     free_offset = np.array(FREE_FOOT_OFFSET)
-    q = seed_configuration(robot, com_start, heading)
-    tasks = IKTasks(robot, q, heading)
     free_pose = free_sole_target(com_start, heading, free_offset, contact.position[2] + free_foot_height)
-    tasks.set_targets(com_start, contact, free_pose)
-    tasks.posture.set_target(q)
-    posture_cost = tasks.posture.cost
-    tasks.posture.cost = 1e-2 * posture_cost  # the seed is only a rough guess
-    err = math.inf
-    for _ in range(max_iterations):
-        tasks.step(0.1, velocity_limits=False)
-        com = robot.com(tasks.q)
-        p, R = robot.frame_pose(tasks.q, STANCE_SOLE)
-        err = max(
-            float(np.linalg.norm(com - com_start)),
-            float(np.linalg.norm(p - contact.position)),
-            float(np.linalg.norm(R - contact.rotation)),
-        )
-        if err < tolerance:
-            break
-    if err > 1e-4:
-        raise IKError(f"initial pose not reached (error {err:.2e} m): target height too high?")
+    tasks = solve_pose(robot, contact, com_start, heading, free_pose, tolerance, max_iterations)
     q0 = tasks.q.copy()
-    tasks.posture.set_target(q0)
-    tasks.posture.cost = posture_cost
     com0 = robot.com(q0)
     frame = scenarios.sagittal_frame(com0, contact.position)
     comd0 = np.asarray(scenarios.VELOCITY, dtype=float) @ frame
@@ -159,4 +183,5 @@ __all__ = [
     "build_scenario",
     "free_sole_target",
     "seed_configuration",
+    "solve_pose",
 ]
