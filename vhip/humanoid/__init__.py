@@ -1,6 +1,8 @@
 """Whole-body balance of the JVRC-1 humanoid with vhip (layer above control; needs the ``humanoid`` extra).
 
 * :mod:`~vhip.humanoid.kinematic`: the point-mass stabilizer tracked by whole-body IK (pink);
+* :mod:`~vhip.humanoid.stepping_demo`: the point-mass stepping controller (one step) tracked
+  the same way;
 * :mod:`~vhip.humanoid.physics`: JVRC-1 in MuJoCo, balanced through a whole-body
   inverse-dynamics QP, pushes, push-limit study;
 * :mod:`~vhip.humanoid.render_video`, :mod:`~vhip.humanoid.render_html`: offscreen
@@ -35,6 +37,9 @@ _EXPORTS: dict[str, str] = {
     "track": "vhip.humanoid.kinematic",
     "DURATION": "vhip.humanoid.kinematic",
     "run_humanoid_push": "vhip.humanoid.kinematic_run",
+    "StepTrajectory": "vhip.humanoid.stepping_demo",
+    "track_step": "vhip.humanoid.stepping_demo",
+    "run_humanoid_step": "vhip.humanoid.stepping_demo",
     "format_metrics": "vhip.humanoid.kinematic_run",
     "add_arguments": "vhip.humanoid.command",
     "run": "vhip.humanoid.command",

@@ -1,7 +1,9 @@
 """``vhip humanoid``: the options and the entry point the CLI calls (:func:`add_arguments`, :func:`run`).
 
 Without ``--physics``: the kinematic demo (the point-mass stabilizer tracked
-by whole-body IK, :mod:`vhip.humanoid.kinematic`). With ``--physics``: JVRC-1
+by whole-body IK, :mod:`vhip.humanoid.kinematic`); with ``--step``, its stepping
+version (the point-mass :class:`vhip.stepping.StepStabilizer` takes one step,
+:mod:`vhip.humanoid.stepping_demo`). With ``--physics``: JVRC-1
 in MuJoCo, balanced by the stabilizer (or the DCM peer) through a whole-body
 inverse-dynamics QP (:mod:`vhip.humanoid.physics`); ``--study`` bisects the
 largest push recovered per direction and support.
@@ -38,6 +40,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--height", type=int, default=720, help="video height [px]")
     parser.add_argument("--substeps", type=int, default=IK_SUBSTEPS, help="IK steps per 30 ms control cycle")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    parser.add_argument(
+        "--step",
+        action="store_true",
+        help="kinematic stepping demo: pushed too hard to stop in place, JVRC-1 takes one step "
+        "(vhip StepStabilizer tracked by whole-body IK; not with --physics)",
+    )
     physics = parser.add_argument_group("real dynamics (MuJoCo)")
     physics.add_argument(
         "--physics",
@@ -91,8 +99,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     """Execute the demo from parsed :func:`add_arguments` options; returns the exit status.
 
-    0 on success (kinematic: limits held and CoM tracked; physics: the robot
-    did not fall), 1 otherwise.
+    0 on success (kinematic: limits held and CoM tracked; ``--step``: also one
+    step, landed within 5 mm; physics: the robot did not fall), 1 otherwise.
 
     Raises:
         HumanoidOptionError: Bad options (the CLI prints ``vhip: error: ...``).
@@ -102,6 +110,9 @@ def run(args: argparse.Namespace) -> int:
     physics = getattr(args, "physics", False) or getattr(args, "study", None)
     if getattr(args, "quick", False) and not getattr(args, "study", None):
         raise HumanoidOptionError("--quick: only applies to --study DIR")
+    step = getattr(args, "step", False)
+    if step and physics:
+        raise HumanoidOptionError("--step: the kinematic stepping demo, not with --physics or --study")
     if not physics:
         physics_only = {
             "--push": getattr(args, "push", None) is not None,
@@ -120,6 +131,8 @@ def run(args: argparse.Namespace) -> int:
         from .physics.command import run_physics
 
         return run_physics(args, progress)
+    if step:
+        return run_step(args, progress)
     from .kinematic_run import format_metrics, kinematic_ok, run_humanoid_push
 
     metrics = run_humanoid_push(
@@ -136,6 +149,26 @@ def run(args: argparse.Namespace) -> int:
     )
     print(format_metrics(metrics))
     return 0 if kinematic_ok(metrics) else 1
+
+
+def run_step(args: argparse.Namespace, progress: bool | None) -> int:
+    """``vhip humanoid --step`` (options already checked against ``--physics``); the exit status."""
+    from .stepping_demo import STEP_DURATION, format_step_metrics, run_humanoid_step, step_ok
+
+    metrics = run_humanoid_step(
+        duration=STEP_DURATION if args.duration is None else args.duration,
+        video=args.video,
+        html=args.html,
+        json_path=getattr(args, "json", None),
+        frame_png=getattr(args, "frame_png", None),
+        fps=args.fps,
+        width=args.width,
+        height=args.height,
+        substeps=getattr(args, "substeps", IK_SUBSTEPS),
+        progress=progress,
+    )
+    print(format_step_metrics(metrics))
+    return 0 if step_ok(metrics) else 1
 
 
 class _Parser(argparse.ArgumentParser):
@@ -156,4 +189,4 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
 
 
-__all__ = ["add_arguments", "main", "run"]
+__all__ = ["add_arguments", "main", "run", "run_step"]

@@ -4,6 +4,7 @@ The page is the package data file ``vhip/humanoid/player.html`` (a small
 WebGL viewer: drag to orbit, wheel to zoom, play/pause and a time slider);
 :func:`write_player` replaces its ``__DATA__`` placeholder with a JSON payload
 (meshes, per-frame mesh placements, CoM, CoP, support polygon, base64-packed).
+:func:`export_html` and :func:`export_step_html` write the kinematic and the stepping demos.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import base64
 import json
 from collections.abc import Sequence
 from importlib import resources
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,7 +22,18 @@ from .._optional import require
 from ..model import Contact
 from .kinematic import HumanoidTrajectory
 from .robot import Robot
-from .scene import BLOCK_RGBA, FLOOR_HEIGHT, box_mesh, foothold_block, mesh_placements, visual_meshes
+from .scene import (
+    BLOCK_RGBA,
+    FLOOR_HEIGHT,
+    box_mesh,
+    foothold_block,
+    mesh_placements,
+    platform,
+    visual_meshes,
+)
+
+if TYPE_CHECKING:
+    from .stepping_demo import StepTrajectory
 
 PLAYER_FILE = "player.html"
 PLACEHOLDER = "__DATA__"
@@ -156,4 +168,23 @@ def export_html(
     )
 
 
-__all__ = ["PLACEHOLDER", "PLAYER_FILE", "export_html", "player_template", "write_player"]
+def export_step_html(robot: Robot, trajectory: StepTrajectory, path: str, fps: float, metrics: dict) -> int:
+    """Write the HTML player of a stepping run (the landing polygon drawn); returns the frame count."""
+    indices = trajectory.sample(fps)
+    landing = trajectory.contacts[1]
+    caption = (
+        f"touchdown at {metrics['touchdown_time']:.2f} s; CoM tracking RMS "
+        f"{metrics['com_error_rms'] * 1e3:.3f} mm, max {metrics['com_error_max'] * 1e3:.3f} mm; "
+        f"landing sole error {metrics['landing_error_at_touchdown'] * 1e3:.2f} mm; joint limits "
+        f"{'respected' if metrics['joint_limits_ok'] else 'violated'}"
+    )
+    mid = 0.5 * (trajectory.com_ref[0] + trajectory.com_ref[-1])
+    return write_player(
+        robot, path, trajectory.t[indices], trajectory.q[indices], trajectory.com[indices],
+        trajectory.com_ref[indices], trajectory.cop[indices], landing.world_vertices + 0.002 * landing.normal,
+        fps, "JVRC-1 push recovery by one step: vhip StepStabilizer (point mass) tracked by whole-body IK",
+        caption, foothold=platform(trajectory.contacts), target=(mid[0], mid[1], 0.55),
+    )  # fmt: skip
+
+
+__all__ = ["PLACEHOLDER", "PLAYER_FILE", "export_html", "export_step_html", "player_template", "write_player"]

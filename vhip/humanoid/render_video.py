@@ -4,14 +4,16 @@
 the balance controller (contact polygon, CoP, CoM, the pendulum's leg, the
 CoM trail) and a caption; :func:`render_video` renders the kinematic demo
 (the JVRC-1 meshes placed every frame as MuJoCo mocap bodies, the tilted
-foothold). Frames go to :class:`vhip.viz.video.VideoWriter`.
+foothold), :func:`render_step_video` the stepping demo (a flat platform, the support
+polygon of each frame), both through :func:`render_frames`. Frames go to
+:class:`vhip.viz.video.VideoWriter`.
 """
 
 from __future__ import annotations
 
 import os
 from collections.abc import Iterable, Sequence
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,8 +33,12 @@ from .scene import (
     LEG_RGBA,
     foothold_block,
     mesh_placements,
+    platform,
     visual_meshes,
 )
+
+if TYPE_CHECKING:
+    from .stepping_demo import StepTrajectory
 
 #: Camera azimuth and elevation [deg]: in front of the robot, facing the plane of the motion.
 CAMERA_AZIMUTH = 240.0
@@ -40,6 +46,9 @@ CAMERA_ELEVATION = -22.0
 #: Opacity of the robot's meshes, of its feet, of its pelvis: see-through so that the overlay shows.
 ROBOT_ALPHA, FOOT_ALPHA, PELVIS_ALPHA = 0.75, 0.3, 0.4
 TRAIL_RGBA = (0.1, 0.6, 0.2, 0.6)
+#: Camera azimuth and elevation [deg] of the stepping video: from the robot's left, nearly level
+#: (the step in profile, the swing foot in front of the stance one).
+STEP_CAMERA = (265.0, -4.0)
 
 
 class Overlay(NamedTuple):
@@ -376,6 +385,72 @@ def render_frames(
     return count
 
 
+def step_caption(trajectory: StepTrajectory, k: int, err: float) -> list[str]:
+    """Caption lines of video frame ``k`` (time [s], phase, CoM error ``err`` [m])."""
+    t = trajectory.t[k]
+    phase = "swing" if trajectory.liftoff <= t <= trajectory.touchdown else "stance"
+    if t > trajectory.touchdown:
+        phase = "landed (left foot)"
+    return [
+        f"JVRC-1 push recovery by one step (vhip StepStabilizer + whole-body IK)   t = {t:.2f} s",
+        f"{phase}   touchdown at {trajectory.touchdown:.2f} s   CoM tracking error {err * 1e3:.2f} mm",
+        "red: CoP   green: CoM   black: pendulum leg   yellow: support polygon",
+    ]
+
+
+def render_step_video(
+    robot: Robot,
+    trajectory: StepTrajectory,
+    path: str | None,
+    fps: float = 30.0,
+    width: int = 960,
+    height: int = 720,
+    progress: bool | None = None,
+    frame_png: str | None = None,
+) -> int:
+    """Render a stepping run offscreen (MuJoCo) to an mp4 / gif, like :func:`~.render_video.render_video`.
+
+    ``frame_png``: also save the frame at mid-swing as PNG. Returns the number of frames.
+
+    Raises:
+        RenderError: No OpenGL context offscreen, or the encoder failed.
+    """
+    offscreen_gl()
+    model, names = mocap_model(robot, platform(trajectory.contacts))
+    mid = 0.5 * (trajectory.com_ref[0] + trajectory.com_ref[-1])
+    renderer = OffscreenRenderer(model, width, height, (mid[0], mid[1], 0.6), distance=3.2)
+    renderer.camera.azimuth, renderer.camera.elevation = STEP_CAMERA
+    indices = trajectory.sample(fps)
+    mid_swing = 0.5 * (trajectory.liftoff + trajectory.touchdown)
+    png_index = int(np.argmin(np.abs(trajectory.t[indices] - mid_swing)))
+    err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
+    trail_step = max(1, len(trajectory.t) // 120)
+    polygons = [c.world_vertices + 0.002 * c.normal for c in trajectory.contacts]
+    overlays = (
+        Overlay(
+            polygon=polygons[trajectory.support[k]],
+            cop=trajectory.cop[k],
+            com=trajectory.com[k],
+            trail=trajectory.com_ref[0:k:trail_step],
+            caption=step_caption(trajectory, k, float(err[k])),
+        )
+        for k in indices
+    )
+    return render_frames(
+        robot,
+        model,
+        names,
+        renderer,
+        trajectory.q[indices],
+        overlays,
+        path,
+        fps,
+        progress,
+        frame_png,
+        png_index,
+    )
+
+
 __all__ = [
     "CAMERA_AZIMUTH",
     "CAMERA_ELEVATION",
@@ -389,6 +464,8 @@ __all__ = [
     "mocap_model",
     "offscreen_gl",
     "render_frames",
+    "render_step_video",
     "render_video",
+    "step_caption",
     "write_png",
 ]

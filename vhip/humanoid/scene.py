@@ -7,6 +7,7 @@ configuration by forward kinematics.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -83,6 +84,13 @@ def foothold_block(contact: Contact, margin: float = 0.05) -> tuple[NDArray[np.f
     return np.array([half[0], half[1], depth]), center
 
 
+def platform(contacts: Sequence[Contact], margin: float = 0.3) -> Contact:
+    """A flat contact at z = 0 under flat footholds, ``margin`` [m] around them: the ground block drawn."""
+    corners = np.vstack([c.world_vertices for c in contacts])
+    low, high = corners.min(axis=0) - margin, corners.max(axis=0) + margin
+    return Contact(0.5 * (low + high) * [1.0, 1.0, 0.0], half_sizes=tuple(0.5 * (high - low)[:2]))
+
+
 def box_mesh(
     half: NDArray, center: NDArray, rotation: NDArray
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
@@ -119,5 +127,6 @@ __all__ = [
     "box_mesh",
     "foothold_block",
     "mesh_placements",
+    "platform",
     "visual_meshes",
 ]
