@@ -27,6 +27,7 @@ def test_package_imports_without_heavy_dependencies():
     proc = _run(
         "import vhip.humanoid, vhip.humanoid.command, vhip.humanoid.robot, vhip.humanoid.render_video\n"
         "import vhip.humanoid.render_html, vhip.humanoid.physics, vhip.humanoid.physics.command\n"
+        "import vhip.humanoid.stepping_demo\n"
         "import vhip.humanoid.physics.model, vhip.humanoid.physics.wbc, vhip.humanoid.physics.simulate\n"
         "assert 'pinocchio' not in sys.modules and 'mujoco' not in sys.modules\n"
         "print('ok')"
@@ -34,7 +35,7 @@ def test_package_imports_without_heavy_dependencies():
     assert proc.returncode == 0 and proc.stdout.strip() == "ok", proc.stderr
 
 
-@pytest.mark.parametrize("argv", [[], ["--physics", "--duration", "0.1"]])
+@pytest.mark.parametrize("argv", [[], ["--step"], ["--physics", "--duration", "0.1"]])
 def test_missing_dependency_names_the_extra(argv):
     proc = _run(f"from vhip.humanoid.command import main\nraise SystemExit(main({argv!r}))")
     assert proc.returncode == 2, proc.stderr
