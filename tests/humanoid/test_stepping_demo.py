@@ -8,6 +8,9 @@ Skipped, with the reason, when the optional ``humanoid`` dependencies are not in
 from __future__ import annotations
 
 import json
+import os
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -114,6 +117,24 @@ def test_command_writes_video_html_and_json(tmp_path, capsys):
     assert "<canvas" in text and "__DATA__" not in text
     saved = json.loads(js.read_text(encoding="utf-8"))
     assert saved["steps"] == 1 and saved["touchdown_time"] == pytest.approx(0.27)
+
+
+def test_frame_without_mujoco_gl_in_the_environment(tmp_path):
+    """The demo picks EGL itself (before MuJoCo is imported): no display needed, no MUJOCO_GL set."""
+    pytest.importorskip("mujoco", reason="frames need mujoco (pip install 'vhip[humanoid]')")
+    png = tmp_path / "frame.png"
+    argv = ["-m", "vhip", "humanoid", "--step", "--duration", "0.3", "--width", "160", "--height", "120"]
+    argv += ["--frame-png", str(png), "--no-progress"]
+    bare = {k: v for k, v in os.environ.items() if k not in ("MUJOCO_GL", "DISPLAY", "PYOPENGL_PLATFORM")}
+
+    def run(env):
+        return subprocess.run([sys.executable, *argv], capture_output=True, text=True, timeout=120, env=env)
+
+    proc = run(bare)
+    if proc.returncode != 0 and run({**bare, "MUJOCO_GL": "egl"}).returncode != 0:
+        pytest.skip(f"no offscreen OpenGL (EGL) here: {proc.stderr.strip()}")
+    assert proc.returncode == 0, proc.stderr
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 @pytest.mark.parametrize(

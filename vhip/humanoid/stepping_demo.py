@@ -414,6 +414,9 @@ def run_humanoid_step(
     """
     check_demo_options(duration, fps, width, height, substeps, video, html, json_path, frame_png)
     if video is not None or frame_png is not None:
+        from .render_video import offscreen_gl
+
+        offscreen_gl()  # before mujoco is imported, or it picks GLFW (no display: no context)
         require("mujoco")
     start = time.perf_counter()
     trajectory, metrics, robot = track_step(duration=duration, substeps=substeps, progress=progress)
@@ -423,7 +426,8 @@ def run_humanoid_step(
         from .render_video import render_step_video
 
         render_step_video(robot, trajectory, video, fps, width, height, progress, frame_png)
-        metrics["video"] = video
+        if video is not None:
+            metrics["video"] = video
         metrics["video_render_time"] = time.perf_counter() - start
     if html is not None:
         from .render_html import export_step_html
