@@ -4,14 +4,16 @@
 the balance controller (contact polygon, CoP, CoM, the pendulum's leg, the
 CoM trail) and a caption; :func:`render_video` renders the kinematic demo
 (the JVRC-1 meshes placed every frame as MuJoCo mocap bodies, the tilted
-foothold). Frames go to :class:`vhip.viz.video.VideoWriter`.
+foothold), :func:`render_step_video` the stepping demo (a flat platform, the support
+polygon of each frame), both through :func:`render_frames`. Frames go to
+:class:`vhip.viz.video.VideoWriter`.
 """
 
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
-from typing import Any, NamedTuple
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -31,8 +33,12 @@ from .scene import (
     LEG_RGBA,
     foothold_block,
     mesh_placements,
+    platform,
     visual_meshes,
 )
+
+if TYPE_CHECKING:
+    from .stepping_demo import StepTrajectory
 
 #: Camera azimuth and elevation [deg]: in front of the robot, facing the plane of the motion.
 CAMERA_AZIMUTH = 240.0
@@ -40,6 +46,9 @@ CAMERA_ELEVATION = -22.0
 #: Opacity of the robot's meshes, of its feet, of its pelvis: see-through so that the overlay shows.
 ROBOT_ALPHA, FOOT_ALPHA, PELVIS_ALPHA = 0.75, 0.3, 0.4
 TRAIL_RGBA = (0.1, 0.6, 0.2, 0.6)
+#: Camera azimuth and elevation [deg] of the stepping video: from the robot's left, nearly level
+#: (the step in profile, the swing foot in front of the stance one).
+STEP_CAMERA = (265.0, -4.0)
 
 
 class Overlay(NamedTuple):
@@ -276,41 +285,94 @@ def render_video(
         RenderError: No OpenGL context offscreen, or the encoder failed.
     """
     offscreen_gl()
-    mujoco = require("mujoco")
+    require("mujoco")
     contact = trajectory.contact
     model, names = mocap_model(robot, contact)
-    data = mujoco.MjData(model)
     mid = 0.5 * (trajectory.com_ref[0] + contact.position)
     renderer = OffscreenRenderer(model, width, height, (mid[0], mid[1], 0.62))
-    mocap_ids = [model.body(name).mocapid[0] for name in names]
     indices = trajectory.sample(fps)
     png_index = frame_index(trajectory.t[indices], frame_time) if frame_png is not None else -1
     polygon = contact.world_vertices + 0.002 * contact.normal
     err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
     trail_step = max(1, len(trajectory.t) // 120)
+    overlays = (
+        Overlay(
+            polygon=polygon,
+            cop=trajectory.cop[k],
+            com=trajectory.com[k],
+            trail=trajectory.com_ref[0:k:trail_step],
+            caption=[
+                f"JVRC-1 push recovery (vhip Stabilizer3D + whole-body IK)   t = {trajectory.t[k]:.2f} s",
+                f"CoM tracking error {err[k] * 1e3:.2f} mm   stiffness {trajectory.lambda_[k]:.1f} s^-2",
+                "red: CoP   green: CoM   black: pendulum leg   yellow: contact polygon",
+            ],
+        )
+        for k in indices
+    )
+    return render_frames(
+        robot,
+        model,
+        names,
+        renderer,
+        trajectory.q[indices],
+        overlays,
+        path,
+        fps,
+        progress,
+        frame_png,
+        png_index,
+    )
+
+
+def render_frames(
+    robot: Robot,
+    model: Any,
+    names: Sequence[str],
+    renderer: OffscreenRenderer,
+    configurations: NDArray[np.float64],
+    overlays: Iterable[Overlay],
+    path: str | None,
+    fps: float,
+    progress: bool | None = None,
+    frame_png: str | None = None,
+    png_index: int = -1,
+) -> int:
+    """Render configurations (one per frame) with their overlays to a video; closes ``renderer``.
+
+    Args:
+        robot: The robot model.
+        model, names: The MuJoCo model of :func:`mocap_model` and its mocap body names.
+        renderer: An :class:`OffscreenRenderer` of ``model`` (closed on return).
+        configurations: Pinocchio configurations, one per frame.
+        overlays: One :class:`Overlay` per frame.
+        path: Output video path (None: only ``frame_png``).
+        fps: Frame rate [Hz].
+        progress: Show a progress bar (None: on a terminal only).
+        frame_png, png_index: Also save frame number ``png_index`` as PNG there (None: no).
+
+    Returns:
+        Number of frames rendered.
+
+    Raises:
+        RenderError: The encoder failed.
+    """
+    mujoco = require("mujoco")
+    data = mujoco.MjData(model)
+    mocap_ids = [model.body(name).mocapid[0] for name in names]
+    count = len(configurations)
     writer = VideoWriter(path, fps) if path is not None else None
     try:
-        for n, k in enumerate(progress_bar(indices, total=len(indices), desc="video", enabled=progress)):
-            for mocap, placement in zip(mocap_ids, mesh_placements(robot, trajectory.q[k]), strict=True):
+        frames = zip(configurations, overlays, strict=True)
+        for n, (q, overlay) in enumerate(progress_bar(frames, total=count, desc="video", enabled=progress)):
+            for mocap, placement in zip(mocap_ids, mesh_placements(robot, q), strict=True):
                 data.mocap_pos[mocap] = placement.translation
                 rotation = np.ascontiguousarray(placement.rotation).flatten()
                 mujoco.mju_mat2Quat(data.mocap_quat[mocap], rotation)
             mujoco.mj_kinematics(model, data)
-            overlay = Overlay(
-                polygon=polygon,
-                cop=trajectory.cop[k],
-                com=trajectory.com[k],
-                trail=trajectory.com_ref[0:k:trail_step],
-                caption=[
-                    f"JVRC-1 push recovery (vhip Stabilizer3D + whole-body IK)   t = {trajectory.t[k]:.2f} s",
-                    f"CoM tracking error {err[k] * 1e3:.2f} mm   stiffness {trajectory.lambda_[k]:.1f} s^-2",
-                    "red: CoP   green: CoM   black: pendulum leg   yellow: contact polygon",
-                ],
-            )
             image = renderer.render(data, overlay)
             if writer is not None:
                 writer.write(image)
-            if n == png_index:
+            if n == png_index and frame_png is not None:
                 write_png(frame_png, image)
     except BaseException:
         if writer is not None:
@@ -320,7 +382,73 @@ def render_video(
         renderer.close()
     if writer is not None:
         writer.close()
-    return len(indices)
+    return count
+
+
+def step_caption(trajectory: StepTrajectory, k: int, err: float) -> list[str]:
+    """Caption lines of video frame ``k`` (time [s], phase, CoM error ``err`` [m])."""
+    t = trajectory.t[k]
+    phase = "swing" if trajectory.liftoff <= t <= trajectory.touchdown else "stance"
+    if t > trajectory.touchdown:
+        phase = "landed (left foot)"
+    return [
+        f"JVRC-1 push recovery by one step (vhip StepStabilizer + whole-body IK)   t = {t:.2f} s",
+        f"{phase}   touchdown at {trajectory.touchdown:.2f} s   CoM tracking error {err * 1e3:.2f} mm",
+        "red: CoP   green: CoM   black: pendulum leg   yellow: support polygon",
+    ]
+
+
+def render_step_video(
+    robot: Robot,
+    trajectory: StepTrajectory,
+    path: str | None,
+    fps: float = 30.0,
+    width: int = 960,
+    height: int = 720,
+    progress: bool | None = None,
+    frame_png: str | None = None,
+) -> int:
+    """Render a stepping run offscreen (MuJoCo) to an mp4 / gif, like :func:`~.render_video.render_video`.
+
+    ``frame_png``: also save the frame at mid-swing as PNG. Returns the number of frames.
+
+    Raises:
+        RenderError: No OpenGL context offscreen, or the encoder failed.
+    """
+    offscreen_gl()
+    model, names = mocap_model(robot, platform(trajectory.contacts))
+    mid = 0.5 * (trajectory.com_ref[0] + trajectory.com_ref[-1])
+    renderer = OffscreenRenderer(model, width, height, (mid[0], mid[1], 0.6), distance=3.2)
+    renderer.camera.azimuth, renderer.camera.elevation = STEP_CAMERA
+    indices = trajectory.sample(fps)
+    mid_swing = 0.5 * (trajectory.liftoff + trajectory.touchdown)
+    png_index = int(np.argmin(np.abs(trajectory.t[indices] - mid_swing)))
+    err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
+    trail_step = max(1, len(trajectory.t) // 120)
+    polygons = [c.world_vertices + 0.002 * c.normal for c in trajectory.contacts]
+    overlays = (
+        Overlay(
+            polygon=polygons[trajectory.support[k]],
+            cop=trajectory.cop[k],
+            com=trajectory.com[k],
+            trail=trajectory.com_ref[0:k:trail_step],
+            caption=step_caption(trajectory, k, float(err[k])),
+        )
+        for k in indices
+    )
+    return render_frames(
+        robot,
+        model,
+        names,
+        renderer,
+        trajectory.q[indices],
+        overlays,
+        path,
+        fps,
+        progress,
+        frame_png,
+        png_index,
+    )
 
 
 __all__ = [
@@ -335,6 +463,9 @@ __all__ = [
     "mesh_alpha",
     "mocap_model",
     "offscreen_gl",
+    "render_frames",
+    "render_step_video",
     "render_video",
+    "step_caption",
     "write_png",
 ]
