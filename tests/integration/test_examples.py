@@ -41,6 +41,15 @@ def test_figure_examples_write_to_the_current_folder_or_the_given_path(tmp_path)
     assert target.stat().st_size > 10_000 and not (tmp_path / "fig2_saturation.png").exists()
 
 
+def test_step_example_steps_once_when_in_place_is_not_enough(tmp_path):
+    pytest.importorskip("matplotlib")
+    out = _run("step_recovery.py", cwd=tmp_path)
+    assert "touchdown at 0.30 s" in out and "at rest after" in out
+    assert (tmp_path / "step_recovery.png").stat().st_size > 10_000
+    out = _run("step_recovery.py", "--speed", "0.4", "--output", str(tmp_path / "slow.svg"), cwd=tmp_path)
+    assert "touchdown at never" in out and "at rest after" in out  # stopped in place
+
+
 def test_saturation_sweep_uses_the_cop_first_then_the_height():
     from vhip.analysis.saturation import default_foothold, saturation_sweep
 
