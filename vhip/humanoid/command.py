@@ -135,38 +135,32 @@ def run(args: argparse.Namespace) -> int:
         return run_step(args, progress)
     from .kinematic_run import format_metrics, kinematic_ok, run_humanoid_push
 
-    metrics = run_humanoid_push(
-        duration=DURATION if args.duration is None else args.duration,
-        video=args.video,
-        html=args.html,
-        json_path=getattr(args, "json", None),
-        frame_png=getattr(args, "frame_png", None),
-        fps=args.fps,
-        width=args.width,
-        height=args.height,
-        substeps=getattr(args, "substeps", IK_SUBSTEPS),
-        progress=progress,
-    )
+    metrics = run_humanoid_push(**_demo_options(args, DURATION, progress))
     print(format_metrics(metrics))
     return 0 if kinematic_ok(metrics) else 1
+
+
+def _demo_options(args: argparse.Namespace, duration: float, progress: bool | None) -> dict:
+    """The keyword arguments the two kinematic demos share, from the parsed options."""
+    return {
+        "duration": duration if args.duration is None else args.duration,
+        "video": args.video,
+        "html": args.html,
+        "json_path": getattr(args, "json", None),
+        "frame_png": getattr(args, "frame_png", None),
+        "fps": args.fps,
+        "width": args.width,
+        "height": args.height,
+        "substeps": getattr(args, "substeps", IK_SUBSTEPS),
+        "progress": progress,
+    }
 
 
 def run_step(args: argparse.Namespace, progress: bool | None) -> int:
     """``vhip humanoid --step`` (options already checked against ``--physics``); the exit status."""
     from .stepping_demo import STEP_DURATION, format_step_metrics, run_humanoid_step, step_ok
 
-    metrics = run_humanoid_step(
-        duration=STEP_DURATION if args.duration is None else args.duration,
-        video=args.video,
-        html=args.html,
-        json_path=getattr(args, "json", None),
-        frame_png=getattr(args, "frame_png", None),
-        fps=args.fps,
-        width=args.width,
-        height=args.height,
-        substeps=getattr(args, "substeps", IK_SUBSTEPS),
-        progress=progress,
-    )
+    metrics = run_humanoid_step(**_demo_options(args, STEP_DURATION, progress))
     print(format_step_metrics(metrics))
     return 0 if step_ok(metrics) else 1
 

@@ -142,6 +142,8 @@ def run_humanoid_push(
         )
         if video is not None:
             metrics["video"] = video
+        if frame_png is not None:
+            metrics["frame_png"] = frame_png
         metrics["video_render_time"] = time.perf_counter() - start
     if html is not None:
         from .render_html import export_html
@@ -149,10 +151,15 @@ def run_humanoid_push(
         export_html(robot, trajectory, html, fps=fps, metrics=metrics)
         metrics["html"] = html
     if json_path is not None:
-        with open(json_path, "w", encoding="utf-8") as handle:
-            json.dump(metrics, handle, indent=1)
-        metrics["json"] = json_path
+        write_metrics(metrics, json_path)
     return metrics
+
+
+def write_metrics(metrics: dict[str, Any], path: str) -> None:
+    """Save a demo's metrics as JSON (the path was checked before the run) and record where."""
+    with open(path, "w", encoding="utf-8") as handle:
+        json.dump(metrics, handle, indent=1)
+    metrics["json"] = path
 
 
 def format_metrics(m: dict[str, Any]) -> str:
@@ -173,7 +180,7 @@ def format_metrics(m: dict[str, Any]) -> str:
         f"  IK step time       mean {m['ik_step_time_mean'] * 1e3:.2f} ms, "
         f"median {m['ik_step_time_median'] * 1e3:.2f} ms, max {m['ik_step_time_max'] * 1e3:.2f} ms",
     ]
-    for key in ("video", "html", "json"):
+    for key in ("video", "frame_png", "html", "json"):
         if key in m:
             lines.append(f"  saved              {m[key]}")
     return "\n".join(lines)

@@ -12,7 +12,8 @@ polygon of each frame), both through :func:`render_frames`. Frames go to
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from functools import partial
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
@@ -293,21 +294,15 @@ def render_video(
     indices = trajectory.sample(fps)
     png_index = frame_index(trajectory.t[indices], frame_time) if frame_png is not None else -1
     polygon = contact.world_vertices + 0.002 * contact.normal
-    err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
-    trail_step = max(1, len(trajectory.t) // 120)
-    overlays = (
-        Overlay(
-            polygon=polygon,
-            cop=trajectory.cop[k],
-            com=trajectory.com[k],
-            trail=trajectory.com_ref[0:k:trail_step],
-            caption=[
-                f"JVRC-1 push recovery (vhip Stabilizer3D + whole-body IK)   t = {trajectory.t[k]:.2f} s",
-                f"CoM tracking error {err[k] * 1e3:.2f} mm   stiffness {trajectory.lambda_[k]:.1f} s^-2",
-                "red: CoP   green: CoM   black: pendulum leg   yellow: contact polygon",
-            ],
-        )
-        for k in indices
+    overlays = frame_overlays(
+        trajectory,
+        indices,
+        lambda k: polygon,
+        lambda k, err: [
+            f"JVRC-1 push recovery (vhip Stabilizer3D + whole-body IK)   t = {trajectory.t[k]:.2f} s",
+            f"CoM tracking error {err * 1e3:.2f} mm   stiffness {trajectory.lambda_[k]:.1f} s^-2",
+            "red: CoP   green: CoM   black: pendulum leg   yellow: contact polygon",
+        ],
     )
     return render_frames(
         robot,
@@ -322,6 +317,28 @@ def render_video(
         frame_png,
         png_index,
     )
+
+
+def frame_overlays(
+    trajectory: Any,
+    indices: NDArray[np.int64],
+    polygon_at: Callable[[int], NDArray[np.float64]],
+    caption_at: Callable[[int, float], list[str]],
+) -> Iterator[Overlay]:
+    """The overlay of each frame: support polygon, CoP, CoM, the reference CoM's trail and a caption.
+
+    ``caption_at(k, err)`` gets the sample index and the CoM tracking error there [m].
+    """
+    err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
+    trail_step = max(1, len(trajectory.t) // 120)
+    for k in indices:
+        yield Overlay(
+            polygon=polygon_at(k),
+            cop=trajectory.cop[k],
+            com=trajectory.com[k],
+            trail=trajectory.com_ref[0:k:trail_step],
+            caption=caption_at(k, float(err[k])),
+        )
 
 
 def render_frames(
@@ -423,18 +440,9 @@ def render_step_video(
     indices = trajectory.sample(fps)
     mid_swing = 0.5 * (trajectory.liftoff + trajectory.touchdown)
     png_index = int(np.argmin(np.abs(trajectory.t[indices] - mid_swing)))
-    err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
-    trail_step = max(1, len(trajectory.t) // 120)
     polygons = [c.world_vertices + 0.002 * c.normal for c in trajectory.contacts]
-    overlays = (
-        Overlay(
-            polygon=polygons[trajectory.support[k]],
-            cop=trajectory.cop[k],
-            com=trajectory.com[k],
-            trail=trajectory.com_ref[0:k:trail_step],
-            caption=step_caption(trajectory, k, float(err[k])),
-        )
-        for k in indices
+    overlays = frame_overlays(
+        trajectory, indices, lambda k: polygons[trajectory.support[k]], partial(step_caption, trajectory)
     )
     return render_frames(
         robot,

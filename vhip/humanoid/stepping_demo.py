@@ -21,7 +21,6 @@ No dynamics, as in :mod:`vhip.humanoid.kinematic`.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from dataclasses import dataclass
@@ -39,7 +38,7 @@ from ..viz.step_plots import touchdowns
 from .errors import HumanoidError
 from .ik import FREE_SOLE, STANCE_SOLE, IKTasks
 from .kinematic import CONTROL_PERIOD, IK_SUBSTEPS, HumanoidTrajectory, sole_errors
-from .kinematic_run import check_demo_options
+from .kinematic_run import check_demo_options, write_metrics
 from .robot import SOLE_HALF_SIZES, Robot, load_robot
 from .scenario import FREE_FOOT_HEIGHT, FREE_FOOT_OFFSET, free_sole_target, solve_pose
 
@@ -428,6 +427,8 @@ def run_humanoid_step(
         render_step_video(robot, trajectory, video, fps, width, height, progress, frame_png)
         if video is not None:
             metrics["video"] = video
+        if frame_png is not None:
+            metrics["frame_png"] = frame_png
         metrics["video_render_time"] = time.perf_counter() - start
     if html is not None:
         from .render_html import export_step_html
@@ -435,9 +436,7 @@ def run_humanoid_step(
         export_step_html(robot, trajectory, html, fps, metrics)
         metrics["html"] = html
     if json_path is not None:
-        with open(json_path, "w", encoding="utf-8") as handle:
-            json.dump(metrics, handle, indent=1)
-        metrics["json"] = json_path
+        write_metrics(metrics, json_path)
     return metrics
 
 
@@ -463,7 +462,7 @@ def format_step_metrics(m: dict[str, Any]) -> str:
         f"(velocity up to {m['joint_velocity_ratio_max'] * 100:.1f}% of its limit)",
         f"  run time           {m['run_time']:.2f} s (IK step mean {m['ik_step_time_mean'] * 1e3:.2f} ms)",
     ]
-    for key in ("video", "html", "json"):
+    for key in ("video", "frame_png", "html", "json"):
         if key in m:
             lines.append(f"  saved              {m[key]}")
     return "\n".join(lines)
