@@ -37,13 +37,14 @@ from ..control import Stabilizer2D, Stabilizer3D
 from ..control.base import Controller
 from ..control.controls import Controls
 from ..exceptions import NoSolutionFound, ProblemError
+from ..model.constants import DEFAULT_GRAVITY
 from ..problem.capture_problem import CaptureProblem
 from ..scenarios.sampling import sample_state
 from ..simulation import simulate
 from ..solvers import available_solvers, solve_capture_problem
 from ..solvers.dedicated.batch import solve_capture_problems
 
-G = 9.81
+G = DEFAULT_GRAVITY  # [m s^-2]
 LAMBDA_MIN, LAMBDA_MAX = 0.1 * G, 2.0 * G
 TARGET_HEIGHT = 0.8
 

@@ -42,13 +42,14 @@ from ..control import (
     Stabilizer3D,
 )
 from ..control.base import Controller
+from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact, rotation_from_rpy
 from ..model.frame import omega_bounds
 from ..simulation import SimulationResult, simulate
 from ..solvers.dedicated.batch import solve_capture_problems
 from .capturability import physical_limit_2d
 
-G = 9.81
+G = DEFAULT_GRAVITY  # [m s^-2]
 LAMBDA_MIN, LAMBDA_MAX = 0.1 * G, 2.0 * G
 FOOT = (0.12, 0.06)
 Z_F = 0.8

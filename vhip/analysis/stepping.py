@@ -22,13 +22,14 @@ from typing import Any
 import numpy as np
 
 from .._progress import progress
+from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..simulation.simulate import simulate
 from ..stepping import staircases
 from ..stepping.capturable import one_step_codes
 from ..stepping.controller import StepStabilizer
 
-G = 9.81
+G = DEFAULT_GRAVITY  # [m s^-2]
 LIMITS = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
 FOOT = (0.12, 0.06)
 STANCE_X = {"B": 0.0, "A": 0.35}

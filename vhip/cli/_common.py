@@ -13,10 +13,11 @@ from collections.abc import Callable
 from typing import Any
 
 from ..exceptions import ProblemError, RenderError
+from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import check_rpy
 from ..scenarios import paper
 
-G = 9.81
+G = DEFAULT_GRAVITY  # [m s^-2]
 #: The paper's stiffness bounds [0.1 g, 2 g] [s^-2]
 LAMBDA_BOUNDS = (0.1 * G, 2.0 * G)
 #: Defaults of --cop-gain and --cop-margin [m] with --controller 3d (the paper's k = 2, no margin)
@@ -70,6 +71,24 @@ def require_plot_extra(video: str | None = None) -> None:
     if video is not None:
         require("imageio")
         require("imageio_ffmpeg" if str(video).lower().endswith(".mp4") else "PIL")
+
+
+def add_push_argument(group: Any) -> None:
+    """``--push T VX VY VZ`` (repeatable): a velocity impulse [m/s] at time T [s], world frame."""
+    group.add_argument(
+        "--push",
+        nargs=4,
+        type=number(),
+        action="append",
+        metavar=("T", "VX", "VY", "VZ"),
+        default=[],
+        help="velocity impulse at time T [s] (repeatable)",
+    )
+
+
+def pushes_of(args: argparse.Namespace) -> list[tuple[float, list[float]]]:
+    """The ``--push`` options as ``(time, delta_velocity)`` pairs for :func:`vhip.simulate`."""
+    return [(p[0], p[1:]) for p in args.push]
 
 
 def paper_velocity(controller: str) -> tuple[float, float, float]:

@@ -16,11 +16,13 @@ from ..viz.video import FORMATS as VIDEO_FORMATS
 from ..viz.video import MAX_FPS, check_output
 from ._common import (
     add_model_arguments,
+    add_push_argument,
     check_model_options,
     contact_of,
     fmt,
     number,
     paper_velocity,
+    pushes_of,
     require_plot_extra,
     stabilizer_of,
     target_height,
@@ -60,15 +62,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help=f"initial CoM velocity [m/s] (default: the paper's push, {paper_velocity('3d')} "
         "in the world frame)",
     )
-    state.add_argument(
-        "--push",
-        nargs=4,
-        type=number(),
-        action="append",
-        metavar=("T", "VX", "VY", "VZ"),
-        default=[],
-        help="velocity impulse at time T [s] (repeatable)",
-    )
+    add_push_argument(state)
     state.add_argument(
         "--mass",
         type=number(0.0, strict=True),
@@ -128,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     com = np.array(args.com if args.com is not None else (0.0, 0.0, contact.position[2] + z_nominal))
     comd = np.array(args.velocity if args.velocity is not None else paper_velocity(args.controller))
     controller = stabilizer_of(args, contact, mass=args.mass)
-    pushes = [(p[0], p[1:]) for p in args.push]
+    pushes = pushes_of(args)
     try:  # a state the controller cannot act on is bad input (exit 2), not a failed run
         controller.compute(com, comd)
     except NoSolutionFound:

@@ -13,10 +13,11 @@ from typing import Any
 import numpy as np
 
 from ..exceptions import ProblemError
+from ..model.constants import DEFAULT_GRAVITY
 from ..viz.style import FIGURE_FORMATS
 from ..viz.video import FORMATS as VIDEO_FORMATS
 from ..viz.video import check_output
-from ._common import count, fmt, number, require_plot_extra
+from ._common import add_push_argument, count, fmt, number, pushes_of, require_plot_extra
 
 DESCRIPTION = """\
 Push recovery with one step of the variable-height inverted pendulum (T-RO 2019 one-step model,
@@ -26,7 +27,7 @@ above the stance foot) and A (stance foot 0.35 m ahead of the CoM); lambda in [0
 z_f = 0.8 m, feet 0.12 x 0.06 m half-sizes. --staircase walks a capture-walkgen staircase instead.
 """
 
-G = 9.81
+G = DEFAULT_GRAVITY  # [m s^-2]
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -45,15 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="candidate footholds on a grid of NX x NY around the foothold (0.3 x 0.4 m) instead of one",
     )
     scene.add_argument("--speed", type=number(), default=1.2, help="initial CoM speed along x [m/s]")
-    scene.add_argument(
-        "--push",
-        nargs=4,
-        type=number(),
-        action="append",
-        metavar=("T", "VX", "VY", "VZ"),
-        default=[],
-        help="velocity impulse at time T [s] (repeatable)",
-    )
+    add_push_argument(scene)
     ctl = parser.add_argument_group("stepping controller")
     ctl.add_argument(
         "--min-step-time",
@@ -184,7 +177,7 @@ def run(args: argparse.Namespace) -> int:
             nb_steps=args.nb_steps,
             **limits,
         )
-    pushes = [(p[0], p[1:]) for p in args.push]
+    pushes = pushes_of(args)
     duration = args.duration
     if duration is None:
         duration = DURATION + (SECONDS_PER_STEP * len(candidates) if walk else 0.0)

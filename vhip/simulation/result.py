@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 
 from .. import _validation as check
 from ..exceptions import RenderError
+from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from .push import Push
 
@@ -137,7 +138,7 @@ class SimulationResult:
     rest_speed: float = math.inf
     rest_heights: tuple[float, float] = (0.0, 0.0)
     mass: float | None = None
-    gravity: float = 9.81
+    gravity: float = DEFAULT_GRAVITY
 
     def __post_init__(self) -> None:
         if not self.contacts:
