@@ -38,7 +38,7 @@ from ..viz.step_plots import touchdowns
 from .errors import HumanoidError
 from .ik import FREE_SOLE, STANCE_SOLE, IKTasks
 from .kinematic import CONTROL_PERIOD, IK_SUBSTEPS, HumanoidTrajectory, sole_errors
-from .kinematic_run import check_demo_options, write_metrics
+from .kinematic_run import prepare_demo, save_outputs
 from .robot import SOLE_HALF_SIZES, Robot, load_robot
 from .scenario import FREE_FOOT_HEIGHT, FREE_FOOT_OFFSET, free_sole_target, solve_pose
 
@@ -411,33 +411,22 @@ def run_humanoid_step(
         MissingDependency: An optional dependency is missing (naming the extra).
         HumanoidError: The controller did not take one step; IKError: the IK failed.
     """
-    check_demo_options(duration, fps, width, height, substeps, video, html, json_path, frame_png)
-    if video is not None or frame_png is not None:
-        from .render_video import offscreen_gl
-
-        offscreen_gl()  # before mujoco is imported, or it picks GLFW (no display: no context)
-        require("mujoco")
+    prepare_demo(duration, fps, width, height, substeps, video, html, json_path, frame_png)
     start = time.perf_counter()
     trajectory, metrics, robot = track_step(duration=duration, substeps=substeps, progress=progress)
     metrics["run_time"] = time.perf_counter() - start
-    if video is not None or frame_png is not None:
-        start = time.perf_counter()
+
+    def render() -> None:
         from .render_video import render_step_video
 
         render_step_video(robot, trajectory, video, fps, width, height, progress, frame_png)
-        if video is not None:
-            metrics["video"] = video
-        if frame_png is not None:
-            metrics["frame_png"] = frame_png
-        metrics["video_render_time"] = time.perf_counter() - start
-    if html is not None:
+
+    def export() -> None:
         from .render_html import export_step_html
 
         export_step_html(robot, trajectory, html, fps, metrics)
-        metrics["html"] = html
-    if json_path is not None:
-        write_metrics(metrics, json_path)
-    return metrics
+
+    return save_outputs(metrics, render, export, video, frame_png, html, json_path)
 
 
 def format_step_metrics(m: dict[str, Any]) -> str:
@@ -447,7 +436,7 @@ def format_step_metrics(m: dict[str, Any]) -> str:
     lines = [
         f"vhip humanoid --step: JVRC-1 ({m['mass']:.1f} kg), StepStabilizer + pink IK ({m['qp_solver']}), "
         f"{m['ik_steps']} IK steps of {m['ik_period'] * 1e3:.1f} ms",
-        f"  initial CoM        {np.round(m['initial_com'], 3).tolist()} m, speed "
+        f"  initial CoM        {(np.round(m['initial_com'], 3) + 0.0).tolist()} m, speed "
         f"{m['initial_speed']:.2f} m/s towards the foothold {np.round(m['landing_position'], 3).tolist()} m",
         f"  steps taken        {m['steps']} (lift-off {m['liftoff_time']:.2f} s, "
         f"touchdown {m['touchdown_time']:.2f} s)",
