@@ -89,6 +89,26 @@ def _fail(code, latest):
 
 
 @jit
+def _feasible_end(ok, bad, rows, nv, st, lim, grid, lo, hi, ws, iws, trial, max_iter):
+    """Bisect the switch ratio between ``ok`` and ``bad`` on feasibility (finite cost), BISECTIONS // 2 steps.
+
+    Returns the end on the ``ok`` side (feasible whenever one of the midpoints was; ``ok`` itself is
+    not re-checked). ``trial`` (2 N + 1) is scratch.
+    """
+    n = grid.shape[1] - 1
+    for _ in range(BISECTIONS // 2):
+        mid = 0.5 * (ok + bad)
+        _, _, cost, _ = _solve_alpha(
+            rows, nv, st, mid, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+        )
+        if cost < math.inf:
+            ok = mid
+        else:
+            bad = mid
+    return ok
+
+
+@jit
 def _solve_alpha(rows, nv, st, alpha, lim, grid, lo, hi, ws, iws, phi, lambdas, max_iter):
     n = grid.shape[1] - 1
     delta = grid[1, :n]
@@ -238,17 +258,9 @@ def plan_pair(
             bad_alpha = a_k
         if ok_alpha < 0.0 and alpha_seed == 0.0 and ALPHA_SCAN > 1:
             # feasible only below the first sample: the largest feasible ratio there, by bisection
-            lo_a, hi_a = 0.0, 1.0 / (ALPHA_SCAN - 1)
-            for _ in range(BISECTIONS // 2):
-                mid = 0.5 * (lo_a + hi_a)
-                c_k, it, cost_k, om_k = _solve_alpha(
-                    rows, nv, st, mid, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-                )
-                if cost_k < math.inf:
-                    lo_a = mid
-                else:
-                    hi_a = mid
-            alpha_seed = lo_a
+            alpha_seed = _feasible_end(
+                0.0, 1.0 / (ALPHA_SCAN - 1), rows, nv, st, lim, grid, lo, hi, ws, iws, trial, max_iter
+            )
         if ok_alpha < 0.0 and alpha_seed > 0.0:
             # feasible ratios between the samples: start from the verdict's
             c_k, it, cost_k, om_k = _solve_alpha(
@@ -305,15 +317,7 @@ def plan_pair(
                     low_ok = a_k
                     break
                 low_bad = a_k
-            for _ in range(BISECTIONS // 2):
-                mid = 0.5 * (low_bad + low_ok)
-                c_k, it, cost_k, om_k = _solve_alpha(
-                    rows, nv, st, mid, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-                )
-                if cost_k < math.inf:
-                    low_ok = mid
-                else:
-                    low_bad = mid
+            low_ok = _feasible_end(low_ok, low_bad, rows, nv, st, lim, grid, lo, hi, ws, iws, trial, max_iter)
             middle = 0.5 * (low_ok + ok_alpha)
             c_k, it, cost_k, om_k = _solve_alpha(
                 rows, nv, st, middle, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
