@@ -33,7 +33,7 @@ def _support_color(k: int) -> str:
     return SUPPORT_COLORS[k % len(SUPPORT_COLORS)]
 
 
-def _draw_feet_top(ax: Any, contacts: list, target_index: int | None = None) -> None:
+def _draw_feet_top(ax: Any, contacts: list) -> None:
     for k, contact in enumerate(contacts):
         verts = contact.world_vertices
         closed = np.vstack([verts, verts[:1]])
