@@ -242,20 +242,3 @@ def test_step_time_is_bounded():
     with pytest.raises(vhip.ProblemError, match="min_step_time"):
         vhip.StepStabilizer(stance, [target], target_height=0.8, lambda_min=0.981, lambda_max=19.62,
                             min_step_time=1e308)  # fmt: skip
-
-
-def test_simulate_raises_when_the_controller_cannot_act_on_the_initial_state():
-    contact = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
-    ctrl = vhip.Stabilizer2D(contact, 0.8, 0.981, 19.62)
-    with pytest.raises(vhip.StateError, match="lateral velocity"):
-        vhip.simulate(ctrl, [0.0, 0.0, 0.8], [0.5, 0.3, 0.0], duration=1.0)
-    # later in the run the same error ends the run and is recorded instead
-    from vhip.scenarios import paper
-
-    vx, _, vz = paper.VELOCITY
-    sc = paper.push_recovery(velocity=(vx, 0.0, vz))  # the paper's push without its lateral part
-    ctrl = vhip.Stabilizer2D(sc.contact, sc.target_height, *sc.lambda_bounds)
-    result = vhip.simulate(
-        ctrl, sc.com, sc.comd, duration=1.0, pushes=[(0.3, 0.1 * np.cross([0, 0, 1], sc.comd))]
-    )
-    assert result.failure is not None and "StateError" in result.failure and len(result.t) > 0

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 
-from ..exceptions import RenderError
+from ..exceptions import NoSolutionFound, RenderError
 from ..scenarios import paper
 from ..viz.animation import MAX_FRAMES
 from ..viz.style import FIGURE_FORMATS
@@ -123,6 +123,10 @@ def run(args: argparse.Namespace) -> int:
     comd = np.array(args.velocity if args.velocity is not None else paper_velocity(args.controller))
     controller = stabilizer_of(args, contact, mass=args.mass)
     pushes = pushes_of(args)
+    try:  # a state the controller cannot act on is bad input (exit 2), not a failed run
+        controller.compute(com, comd)
+    except NoSolutionFound:
+        pass  # an unstoppable state is a result: the run reports it
     # Problem 1 keeps the CoP at the contact point, which cannot hold the rest state (README,
     # findings): 2d runs stop at rest, as the paper's benchmark does.
     result = simulate(controller, com, comd, dt=args.dt, duration=args.duration, pushes=pushes,

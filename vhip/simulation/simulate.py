@@ -70,8 +70,7 @@ def simulate(
         ProblemError: A bad argument (naming it), including a run longer
             than ``max_cycles`` cycles, a duration shorter than one cycle, or
             a push at or after the end of the run.
-        StateError: A bad initial state, including one the controller cannot
-            act on (its first ``compute`` raises ``StateError``).
+        StateError: A bad initial state.
     """
     if not isinstance(controller, Controller):
         raise ProblemError(
@@ -149,11 +148,6 @@ def simulate(
             controls = controller.compute(c, v)
         except NoSolutionFound as exc:
             failure = f"t={t:.3f} s: {exc}"
-            break
-        except StateError as exc:
-            if k == 0:
-                raise  # the controller cannot act on the initial state: bad input, not a failed run
-            failure = f"t={t:.3f} s: StateError: {exc}"
             break
         except VHIPError as exc:
             failure = f"t={t:.3f} s: {type(exc).__name__}: {exc}"
