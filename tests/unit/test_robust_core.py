@@ -242,3 +242,12 @@ def test_step_time_is_bounded():
     with pytest.raises(vhip.ProblemError, match="min_step_time"):
         vhip.StepStabilizer(stance, [target], target_height=0.8, lambda_min=0.981, lambda_max=19.62,
                             min_step_time=1e308)  # fmt: skip
+
+
+def test_a_state_the_controller_cannot_act_on_is_a_recorded_failure():
+    """Sweeps (vhip compare) count such states as not recovered: simulate records, it does not raise."""
+    contact = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    ctrl = vhip.Stabilizer2D(contact, 0.8, 0.981, 19.62)
+    result = vhip.simulate(ctrl, [0.0, 0.0, 0.8], [0.0, 0.0, 0.3], duration=1.0)  # above the contact point
+    assert result.failure is not None and "StateError" in result.failure
+    assert len(result.t) == 0 and not result.came_to_rest
