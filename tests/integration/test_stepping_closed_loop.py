@@ -34,22 +34,44 @@ def test_sweep_rest_exactly_when_the_verdict_says_so(name, low, high):
     assert result.cop_margin >= -1e-9
 
 
+def touchdown_time(result):
+    """Time [s] the support first switched: within a cycle (a Touchdown) or at a cycle's start."""
+    if result.touchdowns:
+        return result.touchdowns[0][0]
+    return result.t[np.argmax(result.contact_index > 0)]
+
+
 @pytest.mark.parametrize("step_time", [0.2, 0.3, 0.4])
 def test_swing_time_limit_in_closed_loop(step_time):
     """B, d = 0.45: within 0.02 m/s of the first-cycle limit, the touchdown not before the swing time.
 
-    The support switches at a cycle boundary, so the swing lasts at least ceil(T / dt) dt (0.21 s for 0.2 s):
-    the first-cycle verdict of that swing time is the comparison.
+    The foot lands within a cycle at the planned time (``Controls.touchdown``), so the comparison
+    is the first-cycle verdict of the swing time itself (0.2 s is not a multiple of dt = 0.03 s).
     """
-    effective = np.ceil(step_time / study.DT - 1e-9) * study.DT
-    first_cycle = study.verdict_range("B", 0.45, effective, study.speeds(0.5, 1.5))[1]
+    first_cycle = study.verdict_range("B", 0.45, step_time, study.speeds(0.5, 1.5))[1]
     limit = study.closed_loop_limit("B", 0.45, step_time, first_cycle)
     assert first_cycle - 0.02 <= limit <= first_cycle
     result = study.run("B", 0.45, step_time, limit)
     assert study.came_to_rest(result)
-    touchdown = result.t[np.argmax(result.contact_index > 0)]
-    assert touchdown >= step_time - 1e-9
+    assert touchdown_time(result) >= step_time - 1e-9
     check_controls(result)
+
+
+def test_touchdown_within_a_cycle():
+    """T = 0.2 s with dt = 0.03 s: the foot lands between two cycles, at or after 0.2 s, once."""
+    result = study.run("B", 0.45, 0.2, 0.8)
+    assert study.came_to_rest(result) and len(result.touchdowns) == 1
+    time, index, cop = result.touchdowns[0]
+    k = int(np.floor(time / study.DT))
+    assert 0.2 - 1e-9 <= time < 0.24 and time % study.DT > 1e-6  # not on a cycle boundary
+    assert result.contact_index[k] == 0 and result.contact_index[k + 1] == index == 1
+    landing = result.contacts[index]
+    assert np.allclose(cop, landing.position) and landing.margin(cop) >= -1e-9
+    # the CoM of the next cycle is the exact pendulum under the two CoPs of cycle k
+    stance_cop, lam = result.cop[k], result.lambda_i[k]
+    c, v = vhip.integrate(result.com[k], result.comd[k], stance_cop, lam, time - result.t[k])
+    c, v = vhip.integrate(c, v, landing.position, lam, result.t[k] + study.DT - time)
+    assert np.allclose(c, result.com[k + 1], atol=1e-12) and np.allclose(v, result.comd[k + 1], atol=1e-12)
 
 
 def test_in_place_when_possible_then_step():

@@ -1,7 +1,7 @@
 """Layer 4, control: the controller contract, the stabilizers of the paper, and peer controllers."""
 
 from .base import Controller, ControllerLimits
-from .controls import Controls
+from .controls import Controls, Touchdown
 from .peers import CapturePointController, DCMController, KoolenController, LinearFeedbackController
 from .stabilizer2d import Stabilizer2D
 from .stabilizer3d import Stabilizer3D
@@ -16,4 +16,5 @@ __all__ = [
     "LinearFeedbackController",
     "Stabilizer2D",
     "Stabilizer3D",
+    "Touchdown",
 ]

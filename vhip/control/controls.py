@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -21,6 +21,24 @@ from ..model.contact import Contact
 from ..problem.capture_problem import CaptureProblem
 from ..problem.solution import CaptureSolution
 from ..problem.status import STATUS_OF_CODE
+
+
+class Touchdown(NamedTuple):
+    r"""A support switch within a control cycle (a stepping controller's swing foot lands).
+
+    From ``time`` after the start of the cycle until its end the CoP is ``cop``
+    on ``contact``, with the same stiffness :math:`\lambda_i`; the next cycle
+    starts on ``contact``.
+
+    Attributes:
+        time: Time of the touchdown after the start of the cycle [s], in (0, dt).
+        contact: The landing contact.
+        cop: The CoP after the touchdown [m], world frame, on ``contact``.
+    """
+
+    time: float
+    contact: Contact
+    cop: NDArray[np.float64]
 
 
 def frame_rows(e_x0: float, e_x1: float) -> NDArray[np.float64]:
@@ -51,6 +69,7 @@ class Controls:
         solution: Its solution, if any.
         e_x: Horizontal components of :math:`\mathbf{e}_x` (frame of Fig. 1).
         fallback: Why these controls are a fallback action rather than a plan.
+        touchdown: A support switch within this cycle (:class:`Touchdown`), or None.
     """
 
     __slots__ = (
@@ -71,6 +90,7 @@ class Controls:
         "_problem",
         "_solution",
         "_solve_time",
+        "_touchdown",
     )
 
     def __init__(
@@ -89,6 +109,7 @@ class Controls:
         solution: CaptureSolution | None = None,
         e_x: tuple[float, float] = (1.0, 0.0),
         fallback: str | None = None,
+        touchdown: Touchdown | None = None,
     ) -> None:
         self._cop = _frozen(cop)
         self._lambda = float(lambda_i)
@@ -107,6 +128,7 @@ class Controls:
         self._fallback = fallback
         self._owner = self._cycle = self._plan = None
         self._solve_time = solution.solve_time if solution is not None else 0.0
+        self._touchdown = touchdown
 
     @classmethod
     def _from_cycle(
@@ -134,7 +156,7 @@ class Controls:
         self._contact = owner.contact
         self._mass = owner.mass
         self._gravity = owner.gravity
-        self._acc = self._problem = self._solution = self._fallback = None
+        self._acc = self._problem = self._solution = self._fallback = self._touchdown = None
         self._solve_time = solve_time
         return self
 
@@ -174,6 +196,11 @@ class Controls:
     def contact(self) -> Contact:
         """The contact the CoP lies on."""
         return self._contact
+
+    @property
+    def touchdown(self) -> Touchdown | None:
+        """A support switch within this cycle (None: the CoP stays on :attr:`contact`)."""
+        return self._touchdown
 
     @property
     def mass(self) -> float | None:
@@ -283,4 +310,4 @@ class Controls:
         )
 
 
-__all__ = ["Controls", "frame_rows"]
+__all__ = ["Controls", "Touchdown", "frame_rows"]

@@ -31,7 +31,7 @@ from numpy.typing import NDArray
 
 from .._optional import require
 from .._progress import progress as progress_bar
-from ..model import Contact, integrate
+from ..model import Contact
 from ..simulation import SimulationResult, simulate
 from ..stepping import StepStabilizer
 from ..viz.step_plots import touchdowns
@@ -311,15 +311,16 @@ def follow(
         np.zeros((n + 1, 2)),
         np.zeros((n + 1, 3)),
     )
-    c, v = result.com[0].copy(), result.comd[0].copy()
+    c = result.com[0].copy()
+    # the pendulum's exact states at the IK steps (a touchdown within a cycle moves the CoP then)
+    states, step_cops, step_lambdas = result.states_at(ts)
     qs[0], com_ref[0], com_act[0] = tasks.q, c, robot.com(tasks.q)
     sole[0] = sole_errors(robot, tasks.q, scene.stance)
     free[0] = targets[0] = robot.frame_pose(tasks.q, FREE_SOLE)[0]
     velocity_ratio, ik_times, vmax = 0.0, np.zeros(n), robot.model.velocityLimit[6:]
     set_task_costs(tasks.free, SWING_COSTS)
     for k in progress_bar(range(n), total=n, desc="IK", enabled=progress):
-        cop, lam = result.cop[k // substeps], float(result.lambda_i[k // substeps])
-        c, v = integrate(c, v, cop, lam, h, result.gravity)
+        c, cop, lam = states[k + 1], step_cops[k], float(step_lambdas[k])
         stance = int(ts[k + 1] > plan.touchdown + 1e-9)
         if stance and not support[k]:
             swap_support(tasks)

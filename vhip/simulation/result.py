@@ -17,6 +17,7 @@ from .. import _validation as check
 from ..exceptions import RenderError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
+from ..model.pendulum import integrate_unchecked
 from .push import Push
 
 
@@ -115,6 +116,8 @@ class SimulationResult:
         rest_speed: Largest speed counted as rest [m/s].
         rest_heights: Target height range above the final contact point [m].
         mass: Controller's mass [kg] (None without).
+        touchdowns: Support switches within a cycle (:class:`vhip.control.Touchdown`):
+            ``(time [s], index in contacts of the landing contact, CoP after it [m])``, in order.
     """
 
     t: NDArray[np.float64]
@@ -139,12 +142,58 @@ class SimulationResult:
     rest_heights: tuple[float, float] = (0.0, 0.0)
     mass: float | None = None
     gravity: float = DEFAULT_GRAVITY
+    touchdowns: list[tuple[float, int, NDArray[np.float64]]] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         if not self.contacts:
             self.contacts = [self.contact]
         if len(self.contact_index) != len(self.t):
             self.contact_index = np.zeros(len(self.t), dtype=np.int64)
+
+    def cycle_segments(self, k: int) -> list[tuple[float, NDArray[np.float64]]]:
+        """CoPs of cycle ``k``: ``(start [s] after the cycle's start, CoP [m])``, two with a touchdown."""
+        start = float(self.t[k])
+        segments = [(0.0, self.cop[k])]
+        for time, _index, cop in self.touchdowns:
+            if start < time < start + self.dt:
+                segments.append((time - start, np.asarray(cop)))
+        return segments
+
+    def states_at(
+        self, times: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+        """CoM [m], CoP [m] and stiffness [s^-2] at arbitrary times [s] (exact, from each cycle's start).
+
+        Pushes and touchdowns within a cycle are applied at their times. Times outside the run
+        are clipped to its cycles. Returns arrays of shapes (n, 3), (n, 3) and (n,).
+        """
+        times = np.asarray(times, dtype=float).reshape(-1)
+        coms = np.empty((len(times), 3))
+        cops = np.empty((len(times), 3))
+        lambdas = np.empty(len(times))
+        for n, t in enumerate(times):
+            i = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 1))
+            t0 = float(self.t[i])
+            tau = float(np.clip(t - t0, 0.0, self.dt))
+            lam = float(self.lambda_i[i])
+            segments = self.cycle_segments(i)  # two CoPs when the foot lands within the cycle
+            events: list[tuple[float, Any]] = [
+                (push.time - t0, push) for push in self.pushes if t0 < push.time < t0 + tau
+            ]
+            events += [(start, cop) for start, cop in segments[1:] if start < tau]
+            c, v = self.com[i].copy(), self.comd[i].copy()
+            now, cop = 0.0, segments[0][1]
+            for offset, event in sorted(events, key=lambda e: e[0]):
+                c, v = integrate_unchecked(c, v, cop, lam, offset - now, self.gravity)
+                now = offset
+                if isinstance(event, Push):
+                    v = v + np.asarray(event.delta_velocity)
+                else:
+                    cop = event
+            coms[n], _ = integrate_unchecked(c, v, cop, lam, tau - now, self.gravity)
+            cops[n] = cop
+            lambdas[n] = lam
+        return coms, cops, lambdas
 
     def __repr__(self) -> str:
         m = self.metrics
@@ -332,6 +381,10 @@ class SimulationResult:
                 for c in self.contacts
             ],
             "contact_index": self.contact_index.tolist(),
+            "touchdowns": [
+                {"time": t, "contact_index": i, "cop": np.asarray(cop).tolist()}
+                for t, i, cop in self.touchdowns
+            ],
             "pushes": [{"time": p.time, "delta_velocity": list(p.delta_velocity)} for p in self.pushes],
             "metrics": dict(self.metrics),
         }

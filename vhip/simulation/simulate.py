@@ -5,7 +5,9 @@ the pendulum is integrated exactly in between (:func:`vhip.integrate`).
 Pushes are velocity impulses :math:`\Delta \dot{\mathbf{c}}` applied at
 given times, within a cycle if need be (the integration is split there).
 The controller may change contacts (a stepping controller): each cycle's
-contact is the one its controls name.
+contact is the one its controls name, and a touchdown within a cycle
+(:attr:`vhip.control.Controls.touchdown`) moves the CoP to the landing
+contact at its time (the integration is split there too).
 """
 
 from __future__ import annotations
@@ -29,6 +31,31 @@ from .result import SimulationResult, is_at_rest
 MAX_CYCLES = 200_000
 """Default cap on the number of control cycles of one run (``duration / dt``), so that no call can run
 or allocate without bound (200,000 cycles take about 10 s and 50 MB)."""
+
+
+def _advance(
+    c: NDArray[np.float64],
+    v: NDArray[np.float64],
+    t: float,
+    dt: float,
+    segments: list[tuple[float, NDArray[np.float64]]],
+    lam: float,
+    pending: list[Push],
+    gravity: float,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """State at the end of the cycle [t, t + dt): CoP segments ``(start offset [s], cop [m])`` under
+    one stiffness, the pushes due within the cycle applied at their times (popped from ``pending``)."""
+    now = t
+    for k, (_start, cop) in enumerate(segments):
+        end = t + (segments[k + 1][0] if k + 1 < len(segments) else dt)
+        while pending and pending[0].time < end:
+            push = pending.pop(0)
+            c, v = integrate_unchecked(c, v, cop, lam, push.time - now, gravity)
+            v = v + np.asarray(push.delta_velocity)
+            now = push.time
+        c, v = integrate_unchecked(c, v, cop, lam, end - now, gravity)
+        now = end
+    return c, v
 
 
 def simulate(
@@ -128,6 +155,7 @@ def simulate(
     solve_times: list[float] = []
     statuses: list[str] = []
     index: list[int] = []
+    touchdowns: list[tuple[float, int, NDArray[np.float64]]] = []
     failure = None
     contact = controller.contact
     if not contact.height_above(c) > 0.0:
@@ -165,14 +193,21 @@ def simulate(
         solve_times.append(controls.solve_time)
         statuses.append(controls.status)
         index.append(contacts.index(contact))
-        t_now, t_end = t, t + dt
+        segments = [(0.0, cop)]
+        touchdown = controls.touchdown
+        if touchdown is not None:
+            if not 0.0 < touchdown.time < dt:
+                failure = (
+                    f"t={t:.3f} s: the controller's touchdown time {touchdown.time!r} s is not within "
+                    f"the cycle (0, {dt:g}) s"
+                )
+                break
+            segments.append((touchdown.time, np.asarray(touchdown.cop, dtype=float)))
+            if touchdown.contact not in contacts:
+                contacts.append(touchdown.contact)
+            touchdowns.append((t + touchdown.time, contacts.index(touchdown.contact), segments[1][1]))
         with np.errstate(over="ignore", invalid="ignore"):  # an overflow ends the run just below
-            while pending and pending[0].time < t_end:
-                push = pending.pop(0)
-                c, v = integrate_unchecked(c, v, cop, lam, push.time - t_now, gravity)
-                v = v + np.asarray(push.delta_velocity)
-                t_now = push.time
-            c, v = integrate_unchecked(c, v, cop, lam, t_end - t_now, gravity)
+            c, v = _advance(c, v, t, dt, segments, lam, pending, gravity)
         if not (np.isfinite(c).all() and np.isfinite(v).all()):
             failure = (
                 f"t={t:.3f} s: the state overflowed over one control cycle of {dt:g} s "
@@ -207,6 +242,7 @@ def simulate(
         wall_time=wall,
         mass=controller.mass,
         gravity=gravity,
+        touchdowns=touchdowns,
     )
 
 

@@ -10,15 +10,19 @@ Each control cycle (period ``dt``):
    **swing** phase starts (lift-off now).
 2. **Swing** phase: the one-step plan to the committed foothold is
    recomputed every cycle from the measured state, with the swing time left
-   (``min_step_time`` minus the time since lift-off, rounded up to whole
-   cycles since the support can only switch at a cycle boundary) as its
-   minimum step time; its takeoff CoP (on the stance foot) and stiffness are applied.
-   Should the committed foothold stop working, every candidate is tried
-   again (the swing foot is redirected).
-3. **Touchdown** when the planned step time is below half a cycle: the
-   landing contact becomes the stance (the controls of that cycle, from
-   the stabilizer of the new contact, name it), and the balance phase
-   starts again. It then stops on the new contact, or steps again.
+   (``min_step_time`` minus the time since lift-off; on a stair rounded up
+   to whole cycles) as its minimum step time; its takeoff CoP (on the
+   stance foot) and stiffness are applied. Should the committed foothold
+   stop working, every candidate is tried again (the swing foot is redirected).
+3. **Touchdown** at the planned step time. On flat ground a step due within
+   the cycle lands within it: the controls carry a
+   :class:`vhip.control.Touchdown` (time, landing contact, landing CoP;
+   :func:`vhip.simulate` moves the CoP there at that time, a robot's
+   whole-body controller switches support then) and the next cycle starts
+   on the landing contact; a step due now returns the new stance's
+   controls. On a stair the foot lands at the cycle boundary where the
+   landing contact can take the state. The balance phase then starts
+   again: the robot stops on the new contact, or steps again.
 
 With ``sequence=True`` the candidates are a contact sequence to walk: the
 controller steps to each in turn (no balancing in place before the last),
@@ -43,7 +47,7 @@ from numpy.typing import ArrayLike
 
 from .. import _validation as check
 from ..control.base import Controller, ControllerLimits
-from ..control.controls import Controls
+from ..control.controls import Controls, Touchdown
 from ..control.stabilizer import DEFAULT_REST_TOLERANCE
 from ..control.stabilizer3d import Stabilizer3D
 from ..exceptions import NoSolutionFound, ProblemError
@@ -57,6 +61,8 @@ from .verdict import FLAT_TOLERANCE
 
 COP_TOLERANCE = 1e-9
 """Largest distance [m] a planned takeoff CoP may lie outside the stance polygon before it is projected in."""
+TOUCHDOWN_NOW = 1e-9
+"""A flat-ground step due within this time [s] lands now (the new stance's controls are returned)."""
 
 
 class NoStepFound(NoSolutionFound):
@@ -259,7 +265,7 @@ class StepStabilizer(Controller):
             self.swing_time = 0.0
             return self._swing(c, v, plan)
         if (
-            self._remaining() == 0.0
+            self._remaining(self.target) == 0.0
             and self._height_change(self.target)
             and self._can_land(c, v, self.target)
         ):
@@ -267,10 +273,10 @@ class StepStabilizer(Controller):
         plan = None
         if self.sequence and self.step_duration > self.swing_time + 0.5 * self.dt:
             plan = self._plan(
-                [self.target], c, v, max(self._remaining(), self.step_duration - self.swing_time)
+                [self.target], c, v, max(self._remaining(self.target), self.step_duration - self.swing_time)
             )
         if plan is None or not plan.found:
-            plan = self._plan([self.target], c, v, self._remaining())
+            plan = self._plan([self.target], c, v, self._remaining(self.target))
         if not plan.found and not self.sequence:
             plan = self._plan(self._footholds(), c, v, self._remaining())
         if not plan.found:
@@ -278,14 +284,18 @@ class StepStabilizer(Controller):
         self.target = plan.contact
         return self._swing(c, v, plan)
 
-    def _touch_down(self, com: Any, comd: Any, landing: Contact) -> Controls:
-        """Switch the support to ``landing`` and return the controls of the new stance for this cycle."""
+    def _switch_support(self, landing: Contact) -> None:
+        """The swing foot has landed on ``landing``: it is the stance from now on."""
         self.stance = landing
         self.target = None
         self.swing_time = 0.0
         self.steps += 1
         if self.sequence:
             self._next += 1
+
+    def _touch_down(self, com: Any, comd: Any, landing: Contact) -> Controls:
+        """Switch the support to ``landing`` and return the controls of the new stance for this cycle."""
+        self._switch_support(landing)
         self._landed = True  # at most one touchdown per cycle
         try:
             return self.compute(com, comd)
@@ -327,11 +337,18 @@ class StepStabilizer(Controller):
             return False
         return True
 
-    def _remaining(self) -> float:
-        """Swing time left [s], rounded up to whole cycles: the CoP can only switch at a cycle boundary."""
+    def _remaining(self, landing: Contact | None = None) -> float:
+        """Swing time left [s].
+
+        On flat ground the foot may land within a cycle (:class:`~vhip.control.Touchdown`), so
+        this is exact; a stair's landing waits for the landing contact to take the state at a
+        cycle boundary (:meth:`_can_land`), so there it is rounded up to whole cycles.
+        """
         left = self.min_step_time - self.swing_time
         if left <= 1e-9:
             return 0.0
+        if not self._height_change(landing):
+            return left
         return math.ceil(left / self.dt - 1e-9) * self.dt
 
     def _in_place_next(self, com: Any, comd: Any, controls: Controls) -> bool:
@@ -363,18 +380,30 @@ class StepStabilizer(Controller):
         return plan
 
     def _swing(self, com: Any, comd: Any, plan: StepPlan) -> Controls:
-        """Follow a found plan this cycle, or touch down when the step is due within half a cycle."""
-        if plan.step_time <= 0.5 * self.dt and not self._landed:
-            assert plan.contact is not None
+        """Follow a found plan this cycle; the foot lands now, within this cycle, or later.
+
+        On flat ground a step due within the cycle lands at its planned time: the controls
+        carry a :class:`~vhip.control.Touchdown` (the CoP moves to the landing point then) and
+        the next cycle starts on the landing contact. A stair's landing is decided at cycle
+        boundaries (:meth:`_can_land`), or now when the step is due within half a cycle.
+        """
+        assert plan.contact is not None
+        stair = self._height_change(plan.contact)
+        due = plan.step_time
+        if not self._landed and (due <= TOUCHDOWN_NOW or (stair and due <= 0.5 * self.dt)):
             return self._touch_down(com, comd, plan.contact)
-        self.swing_time += self.dt
         assert plan.cop_takeoff is not None and plan.lambda_i is not None and plan.omega_i is not None
+        touchdown = None
+        if not stair and due < self.dt:
+            assert plan.cop_landing is not None
+            touchdown = Touchdown(float(due), plan.contact, np.array(plan.cop_landing))
+        self.swing_time += self.dt
         cop = plan.cop_takeoff
         if self.stance.margin(cop) < -COP_TOLERANCE:
             cop = self.stance.project_inside(cop)
         lam = min(max(plan.lambda_i, self.lambda_min), self.lambda_max)
         solution = plan.solution
-        return Controls(
+        controls = Controls(
             cop=cop,
             lambda_i=lam,
             omega_i=plan.omega_i,
@@ -385,7 +414,11 @@ class StepStabilizer(Controller):
             cop_gain=1.0,
             problem=solution.problem if solution is not None else None,
             solution=solution,
+            touchdown=touchdown,
         )
+        if touchdown is not None:
+            self._switch_support(plan.contact)
+        return controls
 
     def __repr__(self) -> str:
         return (
@@ -394,4 +427,4 @@ class StepStabilizer(Controller):
         )
 
 
-__all__ = ["COP_TOLERANCE", "NoStepFound", "StepStabilizer"]
+__all__ = ["COP_TOLERANCE", "TOUCHDOWN_NOW", "NoStepFound", "StepStabilizer"]

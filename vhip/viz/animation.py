@@ -24,7 +24,6 @@ from .. import _validation as check
 from .._optional import require
 from .._progress import progress as progress_bar
 from ..exceptions import RenderError
-from ..model.pendulum import integrate_unchecked
 from ..simulation.result import SimulationResult
 from .run_plots import check_result, draw_polygon_3d, set_limits_3d
 from .style import COLORS
@@ -53,26 +52,7 @@ def frame_states(
     check_result(result)
     if len(result.t) == 0:
         raise RenderError("the run has no control cycle to animate")
-    g = result.gravity
-    coms = np.empty((len(times), 3))
-    cops = np.empty((len(times), 3))
-    lambdas = np.empty(len(times))
-    for n, t in enumerate(times):
-        i = int(np.clip(np.searchsorted(result.t, t, side="right") - 1, 0, len(result.t) - 1))
-        t0 = float(result.t[i])
-        tau = float(np.clip(t - t0, 0.0, result.dt))
-        cop, lam = result.cop[i], float(result.lambda_i[i])
-        c, v = result.com[i].copy(), result.comd[i].copy()
-        now = 0.0
-        for push in result.pushes:  # pushes inside this cycle, before the frame
-            if t0 < push.time < t0 + tau:
-                c, v = integrate_unchecked(c, v, cop, lam, push.time - t0 - now, g)
-                v = v + np.asarray(push.delta_velocity)
-                now = push.time - t0
-        coms[n], _ = integrate_unchecked(c, v, cop, lam, tau - now, g)
-        cops[n] = cop
-        lambdas[n] = lam
-    return coms, cops, lambdas
+    return result.states_at(times)
 
 
 def animate_run(

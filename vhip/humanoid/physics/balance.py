@@ -28,6 +28,7 @@ from ...control.actuation import (
     lever_arm,
     support_region,
 )
+from ...exceptions import ProblemError
 from ...model import Contact
 from ..robot import SOLE_HALF_SIZES, Robot
 from .options import CONTROLLERS
@@ -42,6 +43,8 @@ TANGENTIAL_RATIO = 0.15
 PLAN_FRICTION = 0.7 / math.sqrt(2.0)
 #: Extra moment arm [m] of the leg joints for the leg line's motion away from its rest direction.
 ARM_ALLOWANCE = 0.02
+#: Where the planning limits come from (:func:`planning_limits`).
+PLAN_SOURCES = ("actuation", "sole")
 #: Leg joints whose torque bounds the stiffness.
 LEG_JOINTS = ("KNEE", "HIP_P", "HIP_R")
 #: DCM feedback gain [s^-1] of the peer.
@@ -93,11 +96,15 @@ def planning_limits(
     gravity: float,
     rest_cop: NDArray[np.float64] | None = None,
     cop_margin: float = COP_MARGIN,
+    source: str = "actuation",
 ) -> PlanningLimits:
     """CoP region and stiffness bounds from the robot's actuators at configuration ``q``.
 
     The normal-force bound :math:`m \\lambda_{\\max} z_{\\max}` and the leg length of
     the stiffness bound use ``max_height``, the highest CoM the plan may reach.
+    With ``source="sole"`` the limits are the paper's point mass's instead: the
+    whole support polygon and :data:`LAMBDA_BOUNDS`, the whole-body QP then finds
+    what the torques allow (the reach and the margin are kept).
 
     Args:
         robot: Pinocchio robot.
@@ -109,7 +116,10 @@ def planning_limits(
         gravity: :math:`g` [m s^-2].
         rest_cop: Rest CoP (None: the region's Chebyshev centre).
         cop_margin: Margin the stabilizer keeps to the region's edges [m].
+        source: ``"actuation"`` or ``"sole"`` (above).
     """
+    if source not in PLAN_SOURCES:
+        raise ProblemError("plan_limits", source, f"must be one of {', '.join(PLAN_SOURCES)}")
     pin = require("pinocchio")
     model, data = robot.model, robot.data
     pin.forwardKinematics(model, data, q)
@@ -135,6 +145,10 @@ def planning_limits(
             arms.append(lever_arm(x, u, contact.position, com) + ARM_ALLOWANCE)
             arm_limits.append(limit(side + joint) * len(stance))  # the legs share the load
     lo, hi = LAMBDA_BOUNDS
+    if source == "sole":
+        full = support_region(soles, "centre" if rest_cop is None else rest_cop)
+        paper = ActuationLimits(full, lo * gravity, hi * gravity, math.inf, 0.0)
+        return PlanningLimits(paper, full, np.array(ankle_limits), float(max_height), float(cop_margin))
     limits = actuation_limits(
         soles,
         ankles,
@@ -222,6 +236,7 @@ __all__ = [
     "COP_MARGIN",
     "LAMBDA_BOUNDS",
     "PLAN_FRICTION",
+    "PLAN_SOURCES",
     "BalanceController",
     "PlanningLimits",
     "planning_limits",

@@ -72,6 +72,13 @@ def format_physics(m: dict[str, Any]) -> str:
     push = (
         "none" if not m["push"] else f"({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:g} s"
     )
+    if m.get("initial_com_velocity"):
+        v = m["initial_com_velocity"]
+        push = (
+            "none; the paper's tilted foothold, initial CoM velocity ({:+.2f}, {:+.2f}, {:+.2f}) m/s".format(
+                *v
+            )
+        )
     after = "after the push" if m["push"] else "after the start"
     rest = f"yes, {m['time_to_rest']:.2f} s {after}" if m["came_to_rest"] else "no"
     mean = (m["qp_solve_time_mean"] or 0.0) * 1e3
@@ -89,7 +96,13 @@ def format_physics(m: dict[str, Any]) -> str:
         f"  stance sole        slip {m['sole_slip_max'] * 1e3:.2f} mm, "
         f"tilt {math.degrees(m['sole_tilt_max']):.2f} deg",
         f"  self-collision     {collisions}",
-        f"  fallback cycles    {m['fallback_cycles']} (no capture plan: braking action applied)",
+        "  fallback cycles    "
+        + (
+            "0 (a capture plan every cycle)"
+            if not m["fallback_cycles"]
+            else f"{m['fallback_cycles']} from {m['fallback_first_time']:.2f} s (no capture plan: "
+            f"braking action applied; {m['fallback_reason']})"
+        ),
         f"  solve times        stabilizer {stab:.0f} us, QP {mean:.2f} ms (mean); real-time factor "
         f"{m['real_time_factor']:.2f}",
     ]

@@ -67,6 +67,11 @@ FOOTHOLD_THICKNESS = 0.05
 FOOTHOLD_BORDER = 0.06
 #: Friction coefficient of the floor and of the soles.
 FRICTION = 1.0
+#: MuJoCo's ratio of frictional to normal constraint impedance (``option.impratio``). With the
+#: default 1, soft elliptic contacts creep under a steady tangential load: the stance sole slid
+#: at 7.5 mm/s while standing still on the tilted foothold (16 mm in 2.5 s); with 10 it stops
+#: after 1.8 mm (MuJoCo's documentation advises raising it with elliptic cones).
+IMPRATIO = 10.0
 #: Half-thickness of the sole boxes [m].
 SOLE_HALF_THICKNESS = 0.01
 #: Body of the floating base.
@@ -269,6 +274,7 @@ def build_spec(robot: Robot, torque_limit: float | None = None, foothold: Any = 
     spec.option.timestep = TIMESTEP
     spec.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = IMPRATIO
     base = spec.body(BASE_BODY)
     base.add_freejoint().name = "root"
     _weld_fingers(spec)

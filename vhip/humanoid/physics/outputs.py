@@ -15,11 +15,14 @@ from .simulate import RunResult
 def caption_lines(result: RunResult, t: float) -> list[str]:
     """Caption of a frame at time ``t`` [s]."""
     m = result.metrics
-    push = (
-        "no push"
-        if not m["push"]
-        else f"push ({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:.1f} s"
-    )
+    if m.get("initial_com_velocity"):
+        push = "tilted foothold, initial CoM velocity {:.2f} m/s".format(
+            np.linalg.norm(m["initial_com_velocity"])
+        )
+    elif m["push"]:
+        push = f"push ({m['push'][0]:+.2f}, {m['push'][1]:+.2f}) m/s at {m['push_time']:.1f} s"
+    else:
+        push = "no push"
     verdict = (
         f"FELL at {m['fall_time']:.2f} s" if m["fell"] else "recovered" if m["came_to_rest"] else "standing"
     )

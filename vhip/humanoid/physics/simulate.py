@@ -26,10 +26,9 @@ from numpy.typing import NDArray
 
 from ..._optional import require
 from ..._progress import progress as progress_bar
-from ...control.actuation import ActuationLimits
 from ...model import DEFAULT_GRAVITY, integrate
 from ..errors import IKError
-from .balance import LAMBDA_BOUNDS, BalanceController, PlanningLimits, planning_limits
+from .balance import BalanceController, planning_limits
 from .model import JOINT_DAMPING, TIMESTEP, PhysicsModel, build_model
 from .stance import REACH_MARGIN, Support, make_support, reach_height, standing_pose
 from .wbc import Targets, WholeBodyQP
@@ -79,6 +78,9 @@ class RunOptions:
         plan_limits: ``"actuation"``: the CoP region and stiffness bounds derived from the
             torque limits (:func:`~.balance.planning_limits`); ``"sole"``: the paper's point-mass
             limits (the whole sole, [0.1 g, 2 g]), the QP then finds what the torques allow.
+            None: ``"actuation"`` on flat ground, ``"sole"`` in the tilted scenario, where the
+            static moment-arm bound of a leg reaching to the foothold is below the rest
+            stiffness at 100 N m (the robot then peaks at 91% of that torque).
         scenario: ``"flat"``, or ``"tilted"``: the paper's push-recovery scenario
             (:func:`tilted_setup`; ``support``, ``push`` and ``target_height`` are then ignored).
     """
@@ -94,7 +96,14 @@ class RunOptions:
     cop_margin: float | None = None
     max_height: float | None = None
     scenario: str = "flat"
-    plan_limits: str = "actuation"
+    plan_limits: str | None = None
+
+    @property
+    def plan_source(self) -> str:
+        """``plan_limits`` resolved (see the attribute)."""
+        if self.plan_limits is not None:
+            return self.plan_limits
+        return "sole" if self.scenario == "tilted" else "actuation"
 
 
 class Frame(NamedTuple):
@@ -170,19 +179,11 @@ def setup(options: RunOptions, physics: PhysicsModel | None = None) -> Setup:
             max_height,
             DEFAULT_GRAVITY,
             rest,
+            source=options.plan_source,
             **kwargs,
         )
         rest = limits.limits.cop_region.position
-    if options.plan_limits == "sole":
-        limits = sole_limits(limits, DEFAULT_GRAVITY)
     return Setup(physics, support, q, limits, options)
-
-
-def sole_limits(limits: PlanningLimits, gravity: float) -> PlanningLimits:
-    """The paper's point-mass limits in place of the actuation-derived ones (same reach and margin)."""
-    lo, hi = (x * gravity for x in LAMBDA_BOUNDS)
-    actuation = ActuationLimits(limits.point_mass_region, lo, hi, math.inf, 0.0)
-    return limits._replace(limits=actuation)
 
 
 #: Height [m] the tilted scenario is lifted by, so that the tilted foothold clears the floor.
@@ -198,15 +199,21 @@ class Foothold(NamedTuple):
 
 
 def contact_velocity(robot: Any, q: NDArray, sole: str, com_velocity: NDArray) -> NDArray[np.float64]:
-    """Smallest joint-space velocity with the sole at rest and the CoM at ``com_velocity`` [m/s]."""
+    """Smallest joint-space velocity that puts the robot in the point mass's initial state.
+
+    The sole is at rest, the CoM moves at ``com_velocity`` [m/s] and the angular momentum about
+    the CoM is zero: the pendulum has none, and a velocity without that row carried 15.8 N m s in
+    the tilted scenario, enough to make JVRC-1 fall at 0.8 s whatever the torque limit.
+    """
     pin = require("pinocchio")
     model, data = robot.model, robot.data
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     J_sole = pin.getFrameJacobian(model, data, model.getFrameId(sole), pin.LOCAL_WORLD_ALIGNED)
     J_com = pin.jacobianCenterOfMass(model, data, q)
-    A = np.vstack([J_sole, J_com])
-    b = np.concatenate([np.zeros(6), com_velocity])
+    A_momentum = pin.computeCentroidalMap(model, data, q)[3:]  # angular momentum about the CoM
+    A = np.vstack([J_sole, J_com, A_momentum])
+    b = np.concatenate([np.zeros(6), com_velocity, np.zeros(3)])
     return np.linalg.lstsq(A, b, rcond=None)[0]
 
 
@@ -261,10 +268,9 @@ def tilted_setup(options: RunOptions, physics: PhysicsModel | None = None) -> Se
         max_height,
         DEFAULT_GRAVITY,
         contact.position,
+        source=options.plan_source,
         **({} if options.cop_margin is None else {"cop_margin": options.cop_margin}),
     )
-    if options.plan_limits == "sole":
-        limits = sole_limits(limits, DEFAULT_GRAVITY)
     v0 = contact_velocity(robot, q0, STANCE_SOLE, scenario.comd)
     ready = replace(options, support="one", push=None, target_height=scenario.target_height)
     return Setup(physics, support, q0, limits, ready, DEFAULT_GRAVITY, v0)
@@ -495,7 +501,15 @@ class _Recorder:
         stab = np.array(self.stabilizer_times)
         fell = fell_at is not None
         limits = ready.limits.limits
+        comd0 = None
+        if ready.v0 is not None:
+            robot = physics.robot
+            require("pinocchio").centerOfMass(robot.model, robot.data, ready.q0, ready.v0)
+            comd0 = np.array(robot.data.vcom[0]).round(6).tolist()
         return {
+            "scenario": options.scenario,
+            "initial_com_velocity": comd0,
+            "plan_limits": options.plan_source,
             "support": options.support,
             "controller": options.controller,
             "push": list(options.push) if options.push else None,
@@ -525,7 +539,7 @@ class _Recorder:
             "qp_solve_time_mean": float(qp.mean()) if qp.size else None,
             "qp_solve_time_max": float(qp.max()) if qp.size else None,
             "lambda_bounds": [limits.lambda_min, limits.lambda_max],
-            "normal_force_max": limits.normal_force_max,
+            "normal_force_max": limits.normal_force_max if math.isfinite(limits.normal_force_max) else None,
             "cop_region": limits.cop_region.world_vertices.round(5).tolist(),
             "rest_cop": limits.cop_region.position.round(5).tolist(),
             "target_height": options.target_height,
