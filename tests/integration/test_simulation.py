@@ -108,3 +108,81 @@ def test_pushes_as_pairs_and_bad_pushes():
         simulate(ctrl, com, np.zeros(3), pushes=[(0.3, (0.05,))])
     assert a.first_time_at_rest == 0.0  # at rest before the push
     assert a.time_to_rest is None or a.time_to_rest > 0.3
+
+
+class _Lander(vhip.Controller):
+    """Holds a CoP on ``stance``, and in cycle ``when`` lands on ``landing`` ``offset`` s into the cycle."""
+
+    def __init__(self, stance, landing, when, offset, lam=12.0):
+        self.contact, self.landing, self.when, self.offset, self.lam = stance, landing, when, offset, lam
+        self.gravity = 9.81
+        self.limits = vhip.ControllerLimits(lambda_min=1.0, lambda_max=20.0, target_height_range=(0.8, 0.8))
+        self.cycle = 0
+
+    def compute(self, com, comd):
+        from vhip.control import Touchdown
+
+        touchdown = None
+        if self.cycle == self.when:
+            touchdown = Touchdown(self.offset, self.landing, self.landing.position.copy())
+        contact = self.contact
+        self.cycle += 1
+        controls = vhip.Controls(
+            cop=contact.position, lambda_i=self.lam, omega_i=3.5, com=com, contact=contact,
+            gravity=self.gravity, touchdown=touchdown,
+        )  # fmt: skip
+        if touchdown is not None:
+            self.contact = self.landing
+        return controls
+
+
+def test_touchdown_within_a_cycle_splits_the_integration():
+    stance = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    landing = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    ctrl = _Lander(stance, landing, when=2, offset=0.01)
+    result = vhip.simulate(ctrl, [0.0, 0.0, 0.8], [0.5, 0.0, 0.0], dt=0.03, duration=0.12)
+    assert result.failure is None
+    assert result.contact_index.tolist() == [0, 0, 0, 1]
+    assert len(result.touchdowns) == 1 and result.touchdowns[0][:2] == pytest.approx((0.07, 1))
+    assert result.support_switch_times == pytest.approx([0.07])
+    c, v = vhip.integrate(result.com[2], result.comd[2], stance.position, 12.0, 0.01)
+    c, v = vhip.integrate(c, v, landing.position, 12.0, 0.02)
+    assert np.allclose(c, result.com[3], atol=1e-14) and np.allclose(v, result.comd[3], atol=1e-14)
+    coms, cops, _ = result.states_at(np.array([0.065, 0.075, 0.09]))
+    assert np.allclose(cops[0], stance.position) and np.allclose(cops[1], landing.position)
+    assert np.allclose(coms[2], result.com[3], atol=1e-14)
+    assert result.to_dict()["touchdowns"][0]["contact_index"] == 1
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.03, 0.5, float("nan")])
+def test_touchdown_outside_the_cycle_ends_the_run(offset):
+    stance = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    landing = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    result = vhip.simulate(_Lander(stance, landing, 1, offset), [0, 0, 0.8], [0.5, 0, 0], duration=0.12)
+    assert result.failure is not None and "touchdown" in result.failure
+    assert len(result.t) == 1  # the cycle before it
+
+
+@pytest.mark.parametrize(
+    ("touchdown", "field"),
+    [
+        (5, "touchdown"),
+        (("t", None, None), "touchdown"),
+        ("time", "touchdown.time"),
+        ("contact", "touchdown.contact"),
+        ("cop", "touchdown.cop"),
+    ],
+)
+def test_controls_reject_a_bad_touchdown(touchdown, field):
+    from vhip.control import Touchdown
+
+    foot = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    bad = {
+        "time": Touchdown(-0.01, foot, [0.0, 0.0, 0.0]),
+        "contact": Touchdown(0.01, "foot", [0.0, 0.0, 0.0]),
+        "cop": Touchdown(0.01, foot, [0.0, "x", 0.0]),
+    }.get(touchdown, touchdown)
+    with pytest.raises(vhip.ProblemError) as info:
+        vhip.Controls(cop=[0, 0, 0], lambda_i=9.81, omega_i=3.5, com=[0, 0, 0.8], contact=foot, gravity=9.81,
+                      touchdown=bad)  # fmt: skip
+    assert info.value.field == field

@@ -191,7 +191,9 @@ def run(args: argparse.Namespace) -> int:
     if not walk:
         verdict = "yes" if codes[0, 0] == -1 else "no"
         lines.append(f"  one-step verdict   {verdict} (first foothold, first cycle)")
-    lines.append(f"  steps taken        {controller.steps}")
+    landed = result.support_switch_times
+    when = f" (touchdown at {', '.join(f'{t:.3f}' for t in landed[:4])} s)" if len(landed) else ""
+    lines.append(f"  steps taken        {controller.steps}{when}")
     if m["came_to_rest"]:
         lines.append(
             f"  came to rest       yes, after {m['time_to_rest']:.2f} s on contact {result.contact_index[-1]}"

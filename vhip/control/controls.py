@@ -11,12 +11,14 @@ m (\ddot{\mathbf{c}} - \mathbf{g})`.
 from __future__ import annotations
 
 import math
+import numbers
 import warnings
 from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
+from ..exceptions import ProblemError
 from ..model.contact import Contact
 from ..problem.capture_problem import CaptureProblem
 from ..problem.solution import CaptureSolution
@@ -39,6 +41,26 @@ class Touchdown(NamedTuple):
     time: float
     contact: Contact
     cop: NDArray[np.float64]
+
+
+def _checked_touchdown(touchdown: Any) -> Touchdown:
+    """A :class:`Touchdown` with a finite positive time, a Contact and a finite 3-vector CoP."""
+    if not isinstance(touchdown, Touchdown):
+        raise ProblemError("touchdown", touchdown, "must be a vhip.control.Touchdown or None")
+    is_real = isinstance(touchdown.time, numbers.Real) and not isinstance(touchdown.time, bool)
+    time = float(touchdown.time) if is_real else math.nan
+    if not (math.isfinite(time) and time > 0.0):
+        raise ProblemError("touchdown.time", touchdown.time, "must be a finite time > 0 [s]")
+    if not isinstance(touchdown.contact, Contact):
+        raise ProblemError("touchdown.contact", touchdown.contact, "must be a vhip.Contact")
+    try:
+        cop = np.array(touchdown.cop, dtype=float)
+    except (TypeError, ValueError):
+        cop = np.full(1, math.nan)
+    if cop.shape != (3,) or not np.isfinite(cop).all():
+        raise ProblemError("touchdown.cop", touchdown.cop, "must be a finite 3-vector [m]")
+    cop.setflags(write=False)
+    return Touchdown(time, touchdown.contact, cop)
 
 
 def frame_rows(e_x0: float, e_x1: float) -> NDArray[np.float64]:
@@ -128,6 +150,8 @@ class Controls:
         self._fallback = fallback
         self._owner = self._cycle = self._plan = None
         self._solve_time = solution.solve_time if solution is not None else 0.0
+        if touchdown is not None:
+            touchdown = _checked_touchdown(touchdown)
         self._touchdown = touchdown
 
     @classmethod

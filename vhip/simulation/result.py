@@ -150,6 +150,16 @@ class SimulationResult:
         if len(self.contact_index) != len(self.t):
             self.contact_index = np.zeros(len(self.t), dtype=np.int64)
 
+    @property
+    def support_switch_times(self) -> NDArray[np.float64]:
+        """Times [s] at which the support changed: within a cycle at a touchdown, else at a cycle's start."""
+        within = [time for time, _index, _cop in self.touchdowns]
+        changes = np.nonzero(np.diff(self.contact_index) != 0)[0] + 1
+        at_start = [
+            float(self.t[k]) for k in changes if not any(self.t[k - 1] < time < self.t[k] for time in within)
+        ]
+        return np.array(sorted(within + at_start))
+
     def cycle_segments(self, k: int) -> list[tuple[float, NDArray[np.float64]]]:
         """CoPs of cycle ``k``: ``(start [s] after the cycle's start, CoP [m])``, two with a touchdown."""
         start = float(self.t[k])

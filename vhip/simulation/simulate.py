@@ -180,6 +180,13 @@ def simulate(
         except VHIPError as exc:
             failure = f"t={t:.3f} s: {type(exc).__name__}: {exc}"
             break
+        touchdown = controls.touchdown
+        if touchdown is not None and not 0.0 < touchdown.time < dt:
+            failure = (
+                f"t={t:.3f} s: the controller's touchdown time {touchdown.time!r} s is not within "
+                f"the cycle (0, {dt:g}) s"
+            )
+            break
         if controls.contact is not contact:
             contact = controls.contact
             if contact not in contacts:
@@ -194,14 +201,7 @@ def simulate(
         statuses.append(controls.status)
         index.append(contacts.index(contact))
         segments = [(0.0, cop)]
-        touchdown = controls.touchdown
         if touchdown is not None:
-            if not 0.0 < touchdown.time < dt:
-                failure = (
-                    f"t={t:.3f} s: the controller's touchdown time {touchdown.time!r} s is not within "
-                    f"the cycle (0, {dt:g}) s"
-                )
-                break
             segments.append((touchdown.time, np.asarray(touchdown.cop, dtype=float)))
             if touchdown.contact not in contacts:
                 contacts.append(touchdown.contact)
@@ -215,6 +215,8 @@ def simulate(
             )
             for record in (ts, cops, lambdas, omegas, solve_times, statuses, index):
                 record.pop()  # keep only the cycles whose end state is a number
+            if touchdown is not None:
+                touchdowns.pop()
             break
         coms.append(c.copy())
         comds.append(v.copy())

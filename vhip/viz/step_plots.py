@@ -43,15 +43,8 @@ def _draw_feet_top(ax: Any, contacts: list) -> None:
 
 
 def touchdowns(result: SimulationResult) -> np.ndarray:
-    """Times [s] at which the support changed (within a cycle for a :class:`vhip.control.Touchdown`)."""
-    index = result.contact_index
-    changes = np.nonzero(np.diff(index) != 0)[0] + 1
-    times = result.t[changes].astype(float)
-    for j, k in enumerate(changes):
-        for time, _index, _cop in result.touchdowns:
-            if result.t[k - 1] < time < result.t[k]:
-                times[j] = time
-    return times
+    """Times [s] at which the support changed (:attr:`SimulationResult.support_switch_times`)."""
+    return result.support_switch_times
 
 
 def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], title: str | None = None) -> str:

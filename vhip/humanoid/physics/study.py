@@ -41,7 +41,9 @@ SUPPORT_NAMES = {"one": "one foot", "two": "two feet"}
 MAX_SLIP = 5e-3
 MAX_TILT = math.radians(2.0)
 PUSH_TIME = 0.3
-RECOVERY_TIME = 2.2
+#: The robot must be at rest within this time [s] after the push (two-feet pushes near the limit
+#: take 2.3-2.5 s: the plan uses its height range, then settles).
+RECOVERY_TIME = 3.0
 UPPER = 1.2
 
 
