@@ -128,6 +128,29 @@ def test_swing_time_code_and_latest_time():
     assert codes[0, 0] == -1 and latest[0, 0] >= 0.3
 
 
+@pytest.mark.parametrize("step_time", [0.2, 0.3])
+def test_stopping_at_the_swing_time_decides_the_same_codes(step_time):
+    """full_search=False stops at the first plan stepping late enough: same codes, on random states."""
+    rng = np.random.default_rng(3)
+    stance = foot(0.0)
+    targets = [foot(0.3), foot(0.45, 0.1), foot(0.4, -0.15, 0.1), foot(0.35, 0.0, -0.1)]
+    coms = np.column_stack(
+        [rng.uniform(-0.3, 0.1, 60), rng.uniform(-0.1, 0.1, 60), rng.uniform(0.7, 0.9, 60)]
+    )
+    comds = np.column_stack(
+        [rng.uniform(0.2, 2.0, 60), rng.uniform(-0.3, 0.3, 60), rng.uniform(-0.3, 0.3, 60)]
+    )
+    full, latest = one_step_codes(stance, targets, coms, comds, min_step_time=step_time, **KW)
+    quick, found = one_step_codes(
+        stance, targets, coms, comds, min_step_time=step_time, full_search=False, **KW
+    )
+    assert np.array_equal(full, quick)
+    assert 0 < (full == -1).sum() < full.size  # both verdicts occur
+    ok = full == -1
+    assert np.all(found[ok] >= step_time) and np.all(found[ok] <= latest[ok] + 1e-12)
+    assert np.array_equal(found[~ok], latest[~ok])  # no plan late enough: the same full search
+
+
 def test_in_place_capturable_states_need_no_step_time():
     """A state at rest is one-step capturable whatever the swing time (the step can wait)."""
     stance, target = foot(0.0), foot(0.3)

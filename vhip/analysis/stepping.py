@@ -278,13 +278,18 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
     comds = np.zeros((1000, 3))
     comds[:, 0] = rng.uniform(0.3, 1.9, 1000)
     verts = horizontal_vertices(stance)
-    for label, foothold, T in (("flat", target, 0.0), ("stairs", stair, 0.0), ("swing 0.3 s", target, 0.3)):
+    for label, foothold, T, full in (
+        ("flat", target, 0.0, True),
+        ("stairs", stair, 0.0, True),
+        ("swing 0.3 s, full search", target, 0.3, True),
+        ("swing 0.3 s, stop at T", target, 0.3, False),
+    ):
         data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], T, 10, G)
         pairs = landing_pairs(stance, [foothold])
         codes = np.empty((1000, 1), np.int64)
         latest = np.empty((1000, 1))
         m = 1000 if T == 0.0 else 100
-        args = (coms[:m], comds[:m], verts, len(verts), pairs, data.limits.record, data.limits.grid, T)
+        args = (coms[:m], comds[:m], verts, len(verts), pairs, data.limits.record, data.limits.grid, T, full)
         outputs = (codes[:m], latest[:m])
         out[f"verdict {label} [us]"] = (
             timed(lambda a=args, o=outputs: batch_codes(*a, *o), max(repeat // 20, 3)) / m * 1e6
@@ -327,9 +332,11 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
     fmap = foothold_map(stance, grid, com, [1.0, 0, 0], **LIMITS)
     out["foothold map T = 0 [footholds/s]"] = fmap.rate
     small = FootholdGrid(x=np.linspace(-0.8, 0.8, 41), y=np.linspace(-0.6, 0.6, 31))
-    out["foothold map T = 0.3 s [footholds/s]"] = foothold_map(
-        stance, small, com, [0.8, 0, 0], min_step_time=0.3, **LIMITS
-    ).rate
+    for full in (True, False):
+        name = "full search" if full else "stop at T"
+        out[f"foothold map T = 0.3 s, {name} [footholds/s]"] = foothold_map(
+            stance, small, com, [0.8, 0, 0], min_step_time=0.3, full_search=full, **LIMITS
+        ).rate
     return out
 
 

@@ -126,6 +126,7 @@ def one_step_capturable(
         nb_steps=nb_steps,
         gravity=gravity,
         field="target",
+        full_search=False,
     )
     return bool(codes.reshape(-1)[0] == Code.FEASIBLE_VERDICT)
 
@@ -143,8 +144,14 @@ def one_step_codes(
     nb_steps: int = 10,
     gravity: float = DEFAULT_GRAVITY,
     field: str = "targets",
+    full_search: bool = True,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
     """Batched verdicts over states (M x 3, or one 3-vector) and footholds (K).
+
+    ``full_search`` (with ``min_step_time > 0``): True searches the latest step time to the end;
+    False stops at the first plan that steps at or after ``min_step_time``, which decides the
+    same codes much faster when capturable, but ``latest`` is then only a step time
+    >= ``min_step_time`` (:func:`one_step_capturable` and the stepping controller use it).
 
     Returns:
         ``(codes, latest)``, M x K: ``Code.FEASIBLE_VERDICT`` (-1) when
@@ -163,7 +170,7 @@ def one_step_codes(
     comds = _states("comd", comd)
     if coms.shape != comds.shape:
         raise StateError("comd", comds.shape, f"must have the shape of com {coms.shape}")
-    return codes_for(stance, pairs, coms, comds, data)
+    return codes_for(stance, pairs, coms, comds, data, check.boolean("full_search", full_search))
 
 
 def codes_for(
@@ -172,6 +179,7 @@ def codes_for(
     coms: NDArray[np.float64],
     comds: NDArray[np.float64],
     data: StepSetup,
+    full_search: bool = True,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
     """:func:`one_step_codes` on validated data (the compiled batch)."""
     ensure_compiled("stepping")
@@ -187,6 +195,7 @@ def codes_for(
         data.limits.record,
         data.limits.grid,
         data.min_step_time,
+        full_search,
         codes,
         latest,
     )

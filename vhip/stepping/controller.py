@@ -319,7 +319,7 @@ class StepStabilizer(Controller):
             # walking on: land when the next step is possible from the landing contact
             following = self.candidates[self._next + 1]
             pairs = landing_pairs(landing, [following], "candidates")
-            codes, _ = codes_for(landing, pairs, com[None, :], comd[None, :], self._data)
+            codes, _ = codes_for(landing, pairs, com[None, :], comd[None, :], self._data, full_search=False)
             return bool(codes[0, 0] == -1)
         stab = self._stabilizer(landing)
         try:

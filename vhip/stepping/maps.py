@@ -85,7 +85,9 @@ class FootholdMap:
         grid: The grid.
         capturable: Boolean array of :attr:`FootholdGrid.shape`.
         codes: Verdict codes (-1 capturable, :data:`OVERLAP` for footholds overlapping the stance foot).
-        latest: Latest step time [s] when a minimum swing time was given (else -1).
+        latest: Latest step time [s] when a minimum swing time was given (else -1); with
+            ``full_search=False`` only a step time >= ``min_step_time``.
+        full_search: Whether ``latest`` comes from the full search.
         min_step_time: The minimum swing time [s].
         elapsed: Wall time of the batched verdicts [s].
     """
@@ -96,6 +98,7 @@ class FootholdMap:
     latest: NDArray[np.float64]
     min_step_time: float
     elapsed: float
+    full_search: bool = True
 
     @property
     def rate(self) -> float:
@@ -128,14 +131,21 @@ def foothold_map(
     min_step_time: float = 0.0,
     nb_steps: int = 10,
     gravity: float = DEFAULT_GRAVITY,
+    full_search: bool = True,
 ) -> FootholdMap:
     """One-step capturability of a state from every foothold of ``grid`` (batched compiled verdicts).
+
+    ``full_search`` (with ``min_step_time > 0``): True also finds each capturable foothold's
+    latest step time (:attr:`FootholdMap.latest`, drawn by the map figure); False stops each
+    verdict at the first plan that steps late enough: the same verdicts, much faster, and
+    ``latest`` then only a step time >= ``min_step_time``.
 
     Raises:
         ProblemError: Bad parameters or grid (naming the field).
         StateError: A CoM state that is not two finite 3-vectors.
     """
     check_stance(stance)
+    full = check.boolean("full_search", full_search)
     if not isinstance(grid, FootholdGrid):
         raise ProblemError("grid", grid, "must be a vhip.stepping.maps.FootholdGrid")
     data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
@@ -164,6 +174,7 @@ def foothold_map(
         data.limits.record,
         data.limits.grid,
         data.min_step_time,
+        full,
         codes,
         latest,
     )
@@ -177,6 +188,7 @@ def foothold_map(
         latest=latest.reshape(grid.shape),
         min_step_time=data.min_step_time,
         elapsed=elapsed,
+        full_search=full,
     )
 
 

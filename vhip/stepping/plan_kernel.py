@@ -357,7 +357,7 @@ def plan_pair(
         if warm_omega > 0.0:
             t_max, _, _ = latest_step_from(rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best)
         if t_max < min_step_time:
-            t_max, _, _ = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best)
+            t_max, _, _ = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best, math.inf)
         if t_max < min_step_time:
             return _fail(SWING_TIME_TOO_LONG, t_max)
         work = np.empty((5, n + 1))

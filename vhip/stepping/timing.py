@@ -224,7 +224,7 @@ def _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi):
 
 
 @jit
-def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff):
+def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff, stop_at):
     r"""Latest step time at a fixed :math:`\omega_i` (rows ``lo``/``hi`` with row N fixed) and :math:`\beta`.
 
     Maximises :math:`t_{sw}(\varphi, \beta)` over the profiles of the
@@ -239,6 +239,8 @@ def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff):
     This is the structure of the maximisers found by multi-start IPOPT
     (a plateau at :math:`\lambda_{\min}` around the switch, a fast drop before it).
     Two further families (:func:`_family_profile`: bounds except two segments) are tried too.
+
+    ``stop_at`` [s]: return as soon as a profile steps at or after this time (``inf``: search all).
 
     Returns:
         The latest step time [s], or ``-1`` when no profile of the family
@@ -300,12 +302,16 @@ def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff):
                 best_t = t
                 for i in range(total):
                     best[i] = phi[i]
+                if best_t >= stop_at:
+                    return best_t
             root_between(soft, stiff, delta, zg, zdg, target, phi)
             t, _ = switch_time(phi, s, beta)
             if t > best_t:
                 best_t = t
                 for i in range(total):
                     best[i] = phi[i]
+                if best_t >= stop_at:
+                    return best_t
     for family in range(2):
         for a in range(n - 1):
             for b in range(a + 1, n):
@@ -315,6 +321,8 @@ def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff):
                         best_t = t
                         for i in range(total):
                             best[i] = phi[i]
+                        if best_t >= stop_at:
+                            return best_t
     return best_t
 
 
@@ -350,14 +358,19 @@ def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
 
 
 @jit
-def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work):
-    """Latest step at fixed omega_i and beta (profile in ``work[3]``), or -1 if h cannot reach its target."""
+def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at):
+    """Latest step at fixed omega_i and beta (profile in ``work[3]``), or -1 if h cannot reach its target.
+
+    ``stop_at`` [s]: stop at the first profile that steps at or after it (see :func:`latest_at`).
+    """
     n = lo.shape[0] - 1
     target = -dh * beta / g
     if h_stiff > target + ROOT_TOLERANCE or h_soft < target - ROOT_TOLERANCE:
         return -1.0
     phi = work[2]
-    t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5])
+    t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5], stop_at)
+    if t >= stop_at:
+        return t
     root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
     t_seg, _ = switch_time(phi, s, beta)
     if t_seg > t:
@@ -368,7 +381,7 @@ def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, p
 
 
 @jit
-def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
+def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best, stop_at):
     r"""Latest step time [s] at a fixed :math:`\omega_i`, its :math:`\beta`, and the profile in ``best``.
 
     :math:`\beta` is the smallest the stance rows allow (a later switch, and
@@ -378,6 +391,7 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
     Returns ``(-1, 0)`` when no profile exists at this :math:`\omega_i`
     (exact: the polytope with :math:`\varphi_N = \omega_i^2` and the range
     of :math:`h` over it, :func:`vhip.problem.polytope.verdict`).
+    ``stop_at`` [s]: stop at the first profile that steps at or after it.
     """
     cx, cy, vx, vy, zbar, zbar_d, dh = st
     n = grid.shape[1] - 1
@@ -401,35 +415,41 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
     h_stiff = boundedness_residual_scaled(phi_max, delta, zg, zdg)
 
     if dh >= 0.0 or b_hi - b_lo <= 0.0:
-        t = _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
+        t = _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at)
         for i in range(n + 1):
             best[i] = work[3, i]
         return t, b_lo
     # step down: golden section over beta
     a, b = b_lo, b_hi
     best_t, best_beta = (
-        _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work),
+        _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at),
         b_lo,
     )
     for i in range(n + 1):
         best[i] = work[3, i]
+    if best_t >= stop_at:
+        return best_t, best_beta
     x1 = b - _INV_PHI * (b - a)
     x2 = a + _INV_PHI * (b - a)
     f1, f2 = (
-        _at_beta(x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work),
-        _at_beta(x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work),
+        _at_beta(x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at),
+        _at_beta(x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at),
     )
     for _ in range(BETA_ITERATIONS):
         if f1 >= f2:
             b, x2, f2 = x2, x1, f1
             x1 = b - _INV_PHI * (b - a)
-            f1 = _at_beta(x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
+            f1 = _at_beta(
+                x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at
+            )
         else:
             a, x1, f1 = x1, x2, f2
             x2 = a + _INV_PHI * (b - a)
-            f2 = _at_beta(x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
+            f2 = _at_beta(
+                x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at
+            )
     for beta in (x1, x2, b_hi):
-        t = _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work)
+        t = _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at)
         if t > best_t:
             best_t, best_beta = t, beta
             for i in range(n + 1):
@@ -438,8 +458,11 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best):
 
 
 @jit
-def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best):
+def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
     r"""Latest step time over :math:`\omega_i \in [w_{lo}, w_{hi}]`: scan, then golden section.
+
+    ``stop_at`` [s]: stop at the first plan that steps at or after this time (a verdict needs
+    no more; ``inf``: the full search).
 
     Returns:
         ``(t_latest, omega_i, beta)`` [s, s^-1, s^-1] with the profile in
@@ -459,33 +482,37 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best):
     for k in range(SCAN_POINTS):
         w = w_lo + (w_hi - w_lo) * k / (SCAN_POINTS - 1) if SCAN_POINTS > 1 else w_lo
         ws[k] = w
-        t, beta = latest_at_omega(w, rows, nv, st, limits, grid, lo, hi, work, cand)
+        t, beta = latest_at_omega(w, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
         ts[k] = t
         if t > best_t:
             best_t, best_w, best_b, k_best = t, w, beta, k
             for i in range(n + 1):
                 best[i] = cand[i]
+            if best_t >= stop_at:
+                return best_t, best_w, best_b
     if k_best < 0 or best_t == math.inf:
         return best_t, best_w, best_b
     a = ws[max(k_best - 1, 0)]
     b = ws[min(k_best + 1, SCAN_POINTS - 1)]
     x1 = b - _INV_PHI * (b - a)
     x2 = a + _INV_PHI * (b - a)
-    f1, b1 = latest_at_omega(x1, rows, nv, st, limits, grid, lo, hi, work, cand)
+    f1, b1 = latest_at_omega(x1, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
     if f1 > best_t:
         best_t, best_w, best_b = f1, x1, b1
         for i in range(n + 1):
             best[i] = cand[i]
-    f2, b2 = latest_at_omega(x2, rows, nv, st, limits, grid, lo, hi, work, cand)
+    f2, b2 = latest_at_omega(x2, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
     if f2 > best_t:
         best_t, best_w, best_b = f2, x2, b2
         for i in range(n + 1):
             best[i] = cand[i]
     for _ in range(GOLDEN_ITERATIONS):
+        if best_t >= stop_at:
+            return best_t, best_w, best_b
         if f1 >= f2:
             b, x2, f2 = x2, x1, f1
             x1 = b - _INV_PHI * (b - a)
-            f1, b1 = latest_at_omega(x1, rows, nv, st, limits, grid, lo, hi, work, cand)
+            f1, b1 = latest_at_omega(x1, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
             if f1 > best_t:
                 best_t, best_w, best_b = f1, x1, b1
                 for i in range(n + 1):
@@ -493,16 +520,18 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best):
         else:
             a, x1, f1 = x1, x2, f2
             x2 = a + _INV_PHI * (b - a)
-            f2, b2 = latest_at_omega(x2, rows, nv, st, limits, grid, lo, hi, work, cand)
+            f2, b2 = latest_at_omega(x2, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
             if f2 > best_t:
                 best_t, best_w, best_b = f2, x2, b2
                 for i in range(n + 1):
                     best[i] = cand[i]
-    if st[6] >= 0.0:
+    if st[6] >= 0.0 and best_t < stop_at:
         best_t, best_w, best_b = refine(rows, nv, st, limits, grid, w_lo, w_hi, best_w, best_t, best)
         # and from the other local maxima of the scan (the pattern that wins changes with omega_i)
         tmp = np.empty(n + 1)
         for _ in range(EXTRA_STARTS):
+            if best_t >= stop_at:
+                break
             k_next = -1
             for k in range(SCAN_POINTS):
                 if ts[k] < 0.0 or k == k_best:
@@ -513,7 +542,7 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best):
                     k_next = k
             if k_next < 0:
                 break
-            t_k, _ = latest_at_omega(ws[k_next], rows, nv, st, limits, grid, lo, hi, work, tmp)
+            t_k, _ = latest_at_omega(ws[k_next], rows, nv, st, limits, grid, lo, hi, work, tmp, math.inf)
             ts[k_next] = -1.0
             t_r, w_r, b_r = refine(rows, nv, st, limits, grid, w_lo, w_hi, ws[k_next], t_k, tmp)
             if t_r > best_t:
@@ -770,7 +799,7 @@ def latest_step_from(rows, nv, st, limits, grid, w_lo, w_hi, omega0, best):
     hi = np.empty(n + 1)
     work = np.empty((6, n + 1))
     omega0 = min(max(omega0, w_lo), w_hi)
-    t0, beta0 = latest_at_omega(omega0, rows, nv, st, limits, grid, lo, hi, work, best)
+    t0, beta0 = latest_at_omega(omega0, rows, nv, st, limits, grid, lo, hi, work, best, math.inf)
     if t0 < 0.0 or st[6] < 0.0:
         return t0, omega0, beta0
     return refine(rows, nv, st, limits, grid, w_lo, w_hi, omega0, t0, best)

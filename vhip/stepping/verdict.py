@@ -132,7 +132,7 @@ def alpha_search(rows, nv, st, limits, grid):
 
 
 @jit
-def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, rows, best):
+def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, full_search, rows, best):
     r"""Verdict of one state and one (stance, landing) pair (called from compiled code).
 
     Args:
@@ -142,6 +142,9 @@ def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, rows,
         limits: One :data:`~vhip.problem.capture_problem.LIMITS_DTYPE` element (a record).
         grid: Packed grid (:func:`vhip.problem.boundedness.packed_grid`).
         min_step_time: :math:`T \geq 0` [s].
+        full_search: With a swing-time limit, search the latest step time to the end; False: stop at
+            the first plan that steps at or after :math:`T` (the same code, much faster when
+            capturable; ``t_latest`` is then only a step time >= :math:`T`).
         rows: Scratch (:func:`vhip.stepping.core.scratch`).
         best: Output (N + 1): the latest-step profile when ``min_step_time > 0``.
 
@@ -182,8 +185,9 @@ def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, rows,
         code, _ = alpha_search(rows, nv, st, limits, grid)
     if code != Code.FEASIBLE_VERDICT.value or not min_step_time > 0.0:
         return code, -1.0
+    stop_at = math.inf if full_search else min_step_time
     t_latest, _, _ = latest_step(
-        rows, nv, st, limits, grid, max(w_lo, math.sqrt(limits.lambda_min)), min(w_hi, cap), best
+        rows, nv, st, limits, grid, max(w_lo, math.sqrt(limits.lambda_min)), min(w_hi, cap), best, stop_at
     )
     if t_latest >= min_step_time:
         return Code.FEASIBLE_VERDICT.value, t_latest
@@ -191,7 +195,7 @@ def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, rows,
 
 
 @jit
-def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, codes, latest):
+def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, full_search, codes, latest):
     """:func:`one_step_code` over states (M x 3) x pairs (K): ``codes`` and ``latest`` are M x K outputs."""
     n = grid.shape[1] - 1
     rows = np.zeros((4, MAX_VERTICES + 2))
@@ -200,7 +204,7 @@ def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, code
     for i in range(coms.shape[0]):
         for k in range(pairs.shape[0]):
             code, t = one_step_code(
-                coms[i], comds[i], verts, nv, pairs[k], lim, grid, min_step_time, rows, best
+                coms[i], comds[i], verts, nv, pairs[k], lim, grid, min_step_time, full_search, rows, best
             )
             codes[i, k] = code
             latest[i, k] = t
@@ -248,7 +252,7 @@ def _warmup() -> None:
     codes = np.empty((1, 2), np.int64)
     latest = np.empty((1, 2))
     for step in (0.0, 0.3):
-        batch_codes(coms, comds, verts, 4, pairs, record, grid, step, codes, latest)
+        batch_codes(coms, comds, verts, 4, pairs, record, grid, step, step > 0.0, codes, latest)
     alphas = np.linspace(0.0, 1.0, 3)
     fixed_alpha_codes(coms[0], comds[0], verts, 4, pairs, record, grid, alphas, np.empty(3, np.int64))
 

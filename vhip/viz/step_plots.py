@@ -131,7 +131,7 @@ def save_foothold_map(
     fig = figure((7.5, 5.5))
     ax = fig.add_subplot()
     extent = (x[0], x[-1], y[0], y[-1]) if len(x) > 1 and len(y) > 1 else None
-    if fmap.min_step_time > 0.0:
+    if fmap.min_step_time > 0.0 and fmap.full_search:
         values = np.where(fmap.capturable, fmap.latest, np.nan)
         image = ax.imshow(values, origin="lower", extent=extent, aspect="auto", cmap="viridis")
         fig.colorbar(image, ax=ax, label="latest touchdown [s]")
