@@ -107,7 +107,12 @@ def test_too_large_a_push_is_a_fall_not_an_exception(one_foot):
         ["--physics", "--push", "0.1", "0", "--push-time", "9", "--duration", "2"],
         ["--physics", "--json", "out.txt"],
         ["--physics", "--scenario", "tilted", "--push", "0.1", "0"],
+        ["--physics", "--scenario", "tilted", "--push", "0.1", "0", "--duration", "0.05"],
+        ["--physics", "--scenario", "tilted", "--support", "two"],
         ["--physics", "--frame-png", "frame.jpg"],
+        ["--physics", "--plan-limits", "robot"],
+        ["--study", "study", "--plan-limits", "robot"],  # before the folder is made
+        ["--plan-limits", "sole"],
         ["--push", "0.3", "0"],  # physics options without --physics
         ["--controller", "dcm"],
         ["--torque-limit", "150"],
@@ -116,6 +121,7 @@ def test_too_large_a_push_is_a_fall_not_an_exception(one_foot):
     ],
 )
 def test_bad_options_exit_2_before_simulating(argv, tmp_path):
+    before = set(tmp_path.iterdir())
     proc = subprocess.run(
         [sys.executable, "-m", "vhip.humanoid", *argv],
         capture_output=True,
@@ -126,6 +132,7 @@ def test_bad_options_exit_2_before_simulating(argv, tmp_path):
     assert proc.returncode == 2, proc.stderr
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("vhip: error:"), proc.stderr
+    assert set(tmp_path.iterdir()) == before  # nothing written
 
 
 def test_physics_options_parsed():
@@ -147,3 +154,6 @@ def test_physics_options_parsed():
     )
     assert options.support == "two" and options.push == (0.3, 0.1) and options.torque_limit == 150.0
     assert options.controller == "dcm" and not options.record
+    assert options.plan_limits is None and options.plan_source == "actuation"
+    sole = physics_options(parsed_args("--physics", "--plan-limits", "sole"))
+    assert sole.plan_limits == "sole" and sole.plan_source == "sole"

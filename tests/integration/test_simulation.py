@@ -171,6 +171,8 @@ def test_touchdown_outside_the_cycle_ends_the_run(offset):
         ("time", "touchdown.time"),
         ("contact", "touchdown.contact"),
         ("cop", "touchdown.cop"),
+        ("off the foot", "touchdown.cop"),
+        ("above the foot", "touchdown.cop"),
     ],
 )
 def test_controls_reject_a_bad_touchdown(touchdown, field):
@@ -181,8 +183,49 @@ def test_controls_reject_a_bad_touchdown(touchdown, field):
         "time": Touchdown(-0.01, foot, [0.0, 0.0, 0.0]),
         "contact": Touchdown(0.01, "foot", [0.0, 0.0, 0.0]),
         "cop": Touchdown(0.01, foot, [0.0, "x", 0.0]),
+        "off the foot": Touchdown(0.01, foot, [0.5, 0.0, 0.0]),
+        "above the foot": Touchdown(0.01, foot, [0.0, 0.0, 0.1]),
     }.get(touchdown, touchdown)
     with pytest.raises(vhip.ProblemError) as info:
         vhip.Controls(cop=[0, 0, 0], lambda_i=9.81, omega_i=3.5, com=[0, 0, 0.8], contact=foot, gravity=9.81,
                       touchdown=bad)  # fmt: skip
     assert info.value.field == field
+
+
+def test_touchdown_in_the_last_cycle_moves_the_rest_point():
+    stance = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    landing = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    result = vhip.simulate(_Lander(stance, landing, 3, 0.01), [0, 0, 0.8], [0.5, 0, 0], duration=0.12)
+    assert result.contact_index.tolist() == [0, 0, 0, 0] and len(result.touchdowns) == 1
+    assert result.final_contact is landing
+    assert np.allclose(result.rest_point, [0.3, 0.0, 0.8])
+    assert result.support_switch_times == pytest.approx([0.1])
+
+
+def test_touchdown_just_before_a_cycle_boundary_counts_once():
+    stance = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    landing = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    result = vhip.simulate(_Lander(stance, landing, 1, 0.03 - 1e-15), [0, 0, 0.8], [0.5, 0, 0], duration=0.12)
+    assert result.support_switch_times.size == 1
+
+
+def test_states_at_rejects_bad_times():
+    stance = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    landing = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    result = vhip.simulate(_Lander(stance, landing, 1, 0.01), [0, 0, 0.8], [0.5, 0, 0], duration=0.12)
+    for bad in ([np.nan], ["a"], None, "0.1"):
+        with pytest.raises(vhip.ProblemError) as info:
+            result.states_at(bad)
+        assert info.value.field == "times"
+    empty = vhip.simulate(_Lander(stance, landing, 1, 0.01), [0, 0, 0.8], [0.5, 0, 0], duration=0.0)
+    with pytest.raises(vhip.ProblemError, match="no control cycle"):
+        empty.states_at([0.0])
+
+
+def test_overflow_in_a_touchdown_cycle_drops_its_landing():
+    stance = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    landing = vhip.Contact([0.3, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    ctrl = _Lander(stance, landing, 0, 10.0, lam=1e4)
+    result = vhip.simulate(ctrl, [0, 0, 0.8], [0.5, 0, 0], dt=1000.0, duration=1000.0)
+    assert result.failure is not None and "overflowed" in result.failure
+    assert result.touchdowns == [] and result.contacts == [stance]

@@ -192,7 +192,10 @@ def run(args: argparse.Namespace) -> int:
         verdict = "yes" if codes[0, 0] == -1 else "no"
         lines.append(f"  one-step verdict   {verdict} (first foothold, first cycle)")
     landed = result.support_switch_times
-    when = f" (touchdown at {', '.join(f'{t:.3f}' for t in landed[:4])} s)" if len(landed) else ""
+    shown = ", ".join(f"{t:.3f}" for t in landed[:4]) + " s"
+    if len(landed) > 4:
+        shown += f", ... ({len(landed)} in all)"
+    when = f" (touchdown at {shown})" if len(landed) else ""
     lines.append(f"  steps taken        {controller.steps}{when}")
     if m["came_to_rest"]:
         lines.append(

@@ -43,8 +43,12 @@ class Touchdown(NamedTuple):
     cop: NDArray[np.float64]
 
 
+#: How far [m] a touchdown's CoP may lie off its landing contact (surface or polygon).
+TOUCHDOWN_TOLERANCE = 1e-6
+
+
 def _checked_touchdown(touchdown: Any) -> Touchdown:
-    """A :class:`Touchdown` with a finite positive time, a Contact and a finite 3-vector CoP."""
+    """A :class:`Touchdown` with a finite positive time, a Contact and a CoP on it."""
     if not isinstance(touchdown, Touchdown):
         raise ProblemError("touchdown", touchdown, "must be a vhip.control.Touchdown or None")
     is_real = isinstance(touchdown.time, numbers.Real) and not isinstance(touchdown.time, bool)
@@ -59,6 +63,13 @@ def _checked_touchdown(touchdown: Any) -> Touchdown:
         cop = np.full(1, math.nan)
     if cop.shape != (3,) or not np.isfinite(cop).all():
         raise ProblemError("touchdown.cop", touchdown.cop, "must be a finite 3-vector [m]")
+    contact = touchdown.contact
+    if abs(contact.height_above(cop)) > TOUCHDOWN_TOLERANCE or contact.margin(cop) < -TOUCHDOWN_TOLERANCE:
+        raise ProblemError(
+            "touchdown.cop",
+            cop.tolist(),
+            f"must lie on the landing contact (within {TOUCHDOWN_TOLERANCE:g} m)",
+        )
     cop.setflags(write=False)
     return Touchdown(time, touchdown.contact, cop)
 

@@ -89,6 +89,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="flat floor, or the paper's tilted foothold with its 1.4 m/s CoM velocity",
     )
     physics.add_argument(
+        "--plan-limits",
+        default=None,
+        metavar="{actuation,sole}",
+        help="what the balance plan may use: limits derived from the torque limits, or the paper's "
+        "point mass (whole sole, [0.1 g, 2 g]; the QP then finds what the torques allow). Default: "
+        "actuation on flat ground, sole in the tilted scenario",
+    )
+    physics.add_argument(
         "--study",
         metavar="DIR",
         help="bisect the largest push recovered per direction and support, results in DIR",
@@ -121,6 +129,7 @@ def run(args: argparse.Namespace) -> int:
             "--support": getattr(args, "support", "one") != "one",
             "--controller": getattr(args, "controller", "vhip") != "vhip",
             "--scenario": getattr(args, "scenario", "flat") != "flat",
+            "--plan-limits": getattr(args, "plan_limits", None) is not None,
         }
         given = [name for name, used in physics_only.items() if used]
         if given:

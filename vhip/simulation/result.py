@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from .. import _validation as check
-from ..exceptions import RenderError
+from ..exceptions import ProblemError, RenderError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
@@ -116,8 +116,9 @@ class SimulationResult:
         rest_speed: Largest speed counted as rest [m/s].
         rest_heights: Target height range above the final contact point [m].
         mass: Controller's mass [kg] (None without).
-        touchdowns: Support switches within a cycle (:class:`vhip.control.Touchdown`):
-            ``(time [s], index in contacts of the landing contact, CoP after it [m])``, in order.
+        touchdowns: Support switches within a cycle (from each :class:`vhip.control.Touchdown`):
+            tuples ``(time [s] from the start of the run, index in contacts of the landing contact,
+            CoP after it [m])``, in order.
     """
 
     t: NDArray[np.float64]
@@ -156,7 +157,9 @@ class SimulationResult:
         within = [time for time, _index, _cop in self.touchdowns]
         changes = np.nonzero(np.diff(self.contact_index) != 0)[0] + 1
         at_start = [
-            float(self.t[k]) for k in changes if not any(self.t[k - 1] < time < self.t[k] for time in within)
+            float(self.t[k])
+            for k in changes
+            if not any(self.t[k - 1] < time <= self.t[k] + 1e-9 for time in within)
         ]
         return np.array(sorted(within + at_start))
 
@@ -176,8 +179,13 @@ class SimulationResult:
 
         Pushes and touchdowns within a cycle are applied at their times. Times outside the run
         are clipped to its cycles. Returns arrays of shapes (n, 3), (n, 3) and (n,).
+
+        Raises:
+            ProblemError: Times that are not finite numbers, or a run without a cycle.
         """
-        times = np.asarray(times, dtype=float).reshape(-1)
+        times = check.array("times", times, (None,) * np.ndim(times)).reshape(-1)
+        if len(self.t) == 0:
+            raise ProblemError("times", times.tolist()[:8], "the run has no control cycle")
         coms = np.empty((len(times), 3))
         cops = np.empty((len(times), 3))
         lambdas = np.empty(len(times))
@@ -232,7 +240,9 @@ class SimulationResult:
 
     @property
     def final_contact(self) -> Contact:
-        """The contact of the last cycle (the one the CoM should rest on)."""
+        """The contact of the last cycle, or the one its foot landed on (the one the CoM should rest on)."""
+        if self.touchdowns and len(self.t) and self.touchdowns[-1][0] > self.t[-1]:
+            return self.contacts[self.touchdowns[-1][1]]
         return self.contacts[int(self.contact_index[-1])] if len(self.contact_index) else self.contact
 
     @property

@@ -201,9 +201,11 @@ def simulate(
         statuses.append(controls.status)
         index.append(contacts.index(contact))
         segments = [(0.0, cop)]
+        new_contact = False
         if touchdown is not None:
             segments.append((touchdown.time, np.asarray(touchdown.cop, dtype=float)))
-            if touchdown.contact not in contacts:
+            new_contact = touchdown.contact not in contacts
+            if new_contact:
                 contacts.append(touchdown.contact)
             touchdowns.append((t + touchdown.time, contacts.index(touchdown.contact), segments[1][1]))
         with np.errstate(over="ignore", invalid="ignore"):  # an overflow ends the run just below
@@ -217,9 +219,13 @@ def simulate(
                 record.pop()  # keep only the cycles whose end state is a number
             if touchdown is not None:
                 touchdowns.pop()
+                if new_contact:
+                    contacts.pop()
             break
         coms.append(c.copy())
         comds.append(v.copy())
+        if touchdown is not None:
+            contact = touchdown.contact  # the next cycle starts on it (rest is checked above it)
     wall = time.perf_counter() - start
     return SimulationResult(
         t=np.array(ts),

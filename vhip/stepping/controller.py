@@ -244,7 +244,7 @@ class StepStabilizer(Controller):
                     if controls.at_rest or not self.lookahead or self._in_place_next(c, v, controls):
                         return controls
                     footholds = self._footholds()
-                    plan = self._plan(footholds, c, v, self._remaining()) if footholds else None
+                    plan = self._plan(footholds, c, v, self._remaining(footholds)) if footholds else None
                     if plan is None or not plan.found:
                         return controls  # nothing better: balance in place and see
                     self.target = plan.contact
@@ -256,16 +256,16 @@ class StepStabilizer(Controller):
                     raise in_place
             plan = None
             if self.sequence and self.step_duration > 0.0:
-                plan = self._plan(footholds, c, v, max(self._remaining(), self.step_duration))
+                plan = self._plan(footholds, c, v, max(self._remaining(footholds), self.step_duration))
             if plan is None or not plan.found:
-                plan = self._plan(footholds, c, v, self._remaining())
+                plan = self._plan(footholds, c, v, self._remaining(footholds))
             if not plan.found:
                 raise NoStepFound(in_place, plan)
             self.target = plan.contact
             self.swing_time = 0.0
             return self._swing(c, v, plan)
         if (
-            self._remaining(self.target) == 0.0
+            self._remaining([self.target]) == 0.0
             and self._height_change(self.target)
             and self._can_land(c, v, self.target)
         ):
@@ -273,12 +273,13 @@ class StepStabilizer(Controller):
         plan = None
         if self.sequence and self.step_duration > self.swing_time + 0.5 * self.dt:
             plan = self._plan(
-                [self.target], c, v, max(self._remaining(self.target), self.step_duration - self.swing_time)
+                [self.target], c, v, max(self._remaining([self.target]), self.step_duration - self.swing_time)
             )
         if plan is None or not plan.found:
-            plan = self._plan([self.target], c, v, self._remaining(self.target))
+            plan = self._plan([self.target], c, v, self._remaining([self.target]))
         if not plan.found and not self.sequence:
-            plan = self._plan(self._footholds(), c, v, self._remaining())
+            others = self._footholds()
+            plan = self._plan(others, c, v, self._remaining(others))
         if not plan.found:
             raise NoStepFound(None, plan)
         self.target = plan.contact
@@ -337,17 +338,18 @@ class StepStabilizer(Controller):
             return False
         return True
 
-    def _remaining(self, landing: Contact | None = None) -> float:
-        """Swing time left [s].
+    def _remaining(self, landings: Sequence[Any]) -> float:
+        """Swing time left [s] for a step to one of ``landings``.
 
         On flat ground the foot may land within a cycle (:class:`~vhip.control.Touchdown`), so
         this is exact; a stair's landing waits for the landing contact to take the state at a
-        cycle boundary (:meth:`_can_land`), so there it is rounded up to whole cycles.
+        cycle boundary (:meth:`_can_land`), so when any of ``landings`` is a stair it is rounded
+        up to whole cycles.
         """
         left = self.min_step_time - self.swing_time
         if left <= 1e-9:
             return 0.0
-        if not self._height_change(landing):
+        if not any(self._height_change(landing) for landing in landings):
             return left
         return math.ceil(left / self.dt - 1e-9) * self.dt
 

@@ -31,7 +31,7 @@ from ...control.actuation import (
 from ...exceptions import ProblemError
 from ...model import Contact
 from ..robot import SOLE_HALF_SIZES, Robot
-from .options import CONTROLLERS
+from .options import CONTROLLERS, PLAN_LIMITS
 
 #: Point-mass stiffness bounds, as multiples of g (the paper's [0.1 g, 2 g]).
 LAMBDA_BOUNDS = (0.1, 2.0)
@@ -44,7 +44,7 @@ PLAN_FRICTION = 0.7 / math.sqrt(2.0)
 #: Extra moment arm [m] of the leg joints for the leg line's motion away from its rest direction.
 ARM_ALLOWANCE = 0.02
 #: Where the planning limits come from (:func:`planning_limits`).
-PLAN_SOURCES = ("actuation", "sole")
+PLAN_SOURCES = PLAN_LIMITS
 #: Leg joints whose torque bounds the stiffness.
 LEG_JOINTS = ("KNEE", "HIP_P", "HIP_R")
 #: DCM feedback gain [s^-1] of the peer.

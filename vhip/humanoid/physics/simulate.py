@@ -80,7 +80,7 @@ class RunOptions:
             limits (the whole sole, [0.1 g, 2 g]), the QP then finds what the torques allow.
             None: ``"actuation"`` on flat ground, ``"sole"`` in the tilted scenario, where the
             static moment-arm bound of a leg reaching to the foothold is below the rest
-            stiffness at 100 N m (the robot then peaks at 91% of that torque).
+            stiffness at 100 N m (the robot then peaks at 94% of that torque).
         scenario: ``"flat"``, or ``"tilted"``: the paper's push-recovery scenario
             (:func:`tilted_setup`; ``support``, ``push`` and ``target_height`` are then ignored).
     """

@@ -26,6 +26,7 @@ from numpy.typing import NDArray
 from ...control import DCMController, Stabilizer3D
 from ...exceptions import NoSolutionFound
 from ...model import DEFAULT_GRAVITY, integrate
+from .options import PLAN_LIMITS
 
 #: Direction name -> unit push direction (x forward, y left) for one foot and for two feet.
 DIRECTIONS = {
@@ -316,12 +317,15 @@ def figure(cells: list[Cell], path: str) -> str:
 
 
 def run_study_command(args: Any, progress: bool | None) -> int:
-    """``vhip humanoid --study DIR [--quick] [--torque-limit NM]``."""
+    """``vhip humanoid --study DIR [--quick] [--torque-limit NM] [--plan-limits {actuation,sole}]``."""
     from ..._validation import output_folder
     from ...exceptions import RenderError
     from ..errors import HumanoidOptionError
     from ..render_video import offscreen_gl
 
+    plan_limits = getattr(args, "plan_limits", None)
+    if plan_limits is not None and plan_limits not in PLAN_LIMITS:
+        raise HumanoidOptionError(f"--plan-limits {plan_limits}: must be one of {', '.join(PLAN_LIMITS)}")
     try:
         output_folder("--study", args.study)  # before the study: it takes minutes
     except RenderError as exc:
@@ -331,6 +335,7 @@ def run_study_command(args: Any, progress: bool | None) -> int:
         quick=getattr(args, "quick", False),
         torque_limit=getattr(args, "torque_limit", None),
         progress=progress,
+        **({} if plan_limits is None else {"plan_limits": plan_limits}),
     )
     print(table(cells))
     for path in save(cells, args.study):
