@@ -238,12 +238,25 @@ def _compile_group(group: str, step: Callable[[str], None] | None) -> None:
         finally:
             _state["compiling"].discard(group)
         if marker is not None:
-            try:
-                marker.parent.mkdir(parents=True, exist_ok=True)
-                marker.touch()
-            except OSError:
-                pass
+            _replace_marker(group, marker)
         _state["compiled"].add(group)
+
+
+def _replace_marker(group: str, marker: Path) -> None:
+    """Record that the cache now holds this version of ``group``, and no other.
+
+    Markers of other source versions are removed: the cache holds the code of the
+    last version compiled, so returning to earlier sources (a revert, a downgrade)
+    must find no marker and purge, not the stale marker of that earlier version.
+    """
+    try:
+        marker.parent.mkdir(parents=True, exist_ok=True)
+        for other in marker.parent.glob(f"vhip-compiled-{group}-*"):
+            if other != marker:
+                other.unlink()
+        marker.touch()
+    except OSError:
+        pass
 
 
 def ensure_compiled(group: str = "core") -> None:

@@ -41,3 +41,14 @@ def parsed_args(*argv: str, **overrides: object) -> argparse.Namespace:
     for key, value in overrides.items():
         setattr(args, key, value)
     return args
+
+
+def assert_joint_limits(trajectory, robot) -> None:
+    """Every row of a tracked trajectory within the joint position and velocity limits."""
+    import numpy as np
+
+    lo, hi = robot.model.lowerPositionLimit[7:], robot.model.upperPositionLimit[7:]
+    q = trajectory.q[:, 7:]
+    assert np.all(q >= lo - 1e-9) and np.all(q <= hi + 1e-9)
+    speeds = np.abs(np.diff(q, axis=0)) / np.diff(trajectory.t)[:, None]
+    assert np.all(speeds <= robot.model.velocityLimit[6:] * (1 + 1e-6))

@@ -10,7 +10,7 @@ import json
 
 import numpy as np
 import pytest
-from humanoid_support import KINEMATIC, parsed_args, require_modules
+from humanoid_support import KINEMATIC, assert_joint_limits, parsed_args, require_modules
 
 from vhip import VHIPError
 from vhip.exceptions import HumanoidError, MissingDependency, RenderError
@@ -67,12 +67,7 @@ def test_paper_target_height_within_the_reach(short_run):
 def test_joint_limits_hold(short_run):
     trajectory, metrics, jvrc = short_run
     assert metrics["joint_limits_ok"]
-    lo, hi = jvrc.model.lowerPositionLimit[7:], jvrc.model.upperPositionLimit[7:]
-    q = trajectory.q[:, 7:]
-    assert np.all(q >= lo - 1e-9) and np.all(q <= hi + 1e-9)
-    dt = np.diff(trajectory.t)[:, None]
-    speeds = np.abs(np.diff(q, axis=0)) / dt
-    assert np.all(speeds <= jvrc.model.velocityLimit[6:] * (1 + 1e-6))
+    assert_joint_limits(trajectory, jvrc)
 
 
 def test_video_and_html_written(tmp_path):

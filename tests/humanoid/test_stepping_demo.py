@@ -14,7 +14,7 @@ import sys
 
 import numpy as np
 import pytest
-from humanoid_support import KINEMATIC, parsed_args, require_modules
+from humanoid_support import KINEMATIC, assert_joint_limits, parsed_args, require_modules
 
 from vhip import VHIPError
 from vhip.exceptions import HumanoidError, RenderError
@@ -77,11 +77,7 @@ def test_swing_foot_in_the_air_and_no_foot_under_the_ground(short_run):
 def test_joint_limits_hold(short_run):
     trajectory, metrics, robot = short_run
     assert metrics["joint_limits_ok"]
-    lo, hi = robot.model.lowerPositionLimit[7:], robot.model.upperPositionLimit[7:]
-    q = trajectory.q[:, 7:]
-    assert np.all(q >= lo - 1e-9) and np.all(q <= hi + 1e-9)
-    speeds = np.abs(np.diff(q, axis=0)) / np.diff(trajectory.t)[:, None]
-    assert np.all(speeds <= robot.model.velocityLimit[6:] * (1 + 1e-6))
+    assert_joint_limits(trajectory, robot)
 
 
 def test_swing_profile_reaches_its_ends():

@@ -19,3 +19,15 @@ def test_every_module_with_kernels_is_in_a_group():
     assert with_kernels, "no kernel found: the scan is broken"
     missing = sorted(with_kernels - set(_jit.KERNEL_MODULES))
     assert not missing, f"modules with @jit kernels missing from vhip._jit.KERNEL_GROUPS: {missing}"
+
+
+def test_one_marker_per_group_so_returning_to_old_sources_purges(tmp_path):
+    """The cache holds the last compiled version: an earlier version's marker must not survive it."""
+    old = tmp_path / "vhip-compiled-core-x-aaaaaaaaaaaa"
+    other_group = tmp_path / "vhip-compiled-stepping-x-bbbbbbbbbbbb"
+    old.touch()
+    other_group.touch()
+    new = tmp_path / "vhip-compiled-core-x-cccccccccccc"
+    _jit._replace_marker("core", new)
+    assert new.exists() and not old.exists()
+    assert other_group.exists()  # another group's marker is left alone

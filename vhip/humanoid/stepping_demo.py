@@ -4,8 +4,8 @@ JVRC-1 stands on its right foot on flat ground, the left foot lifted (the pose o
 push-recovery demo), and its CoM gets a velocity of :data:`STEP_SPEED` towards a foothold
 :data:`STEP_LENGTH` ahead and :data:`STEP_WIDTH` to the left: too fast to stop in place. The
 stepping controller, simulated on the pendulum (:func:`vhip.simulation.simulate`), commits to
-that foothold and lands on it (:func:`vhip.viz.step_plots.touchdowns`). The whole-body IK of
-:mod:`vhip.humanoid.ik` then tracks, every IK step:
+that foothold and lands on it (:attr:`vhip.simulation.SimulationResult.support_switch_times`).
+The whole-body IK of :mod:`vhip.humanoid.ik` then tracks, every IK step:
 
 * the pendulum's CoM (integrated exactly from the run's CoP and stiffness);
 * the stance sole fixed on its contact (the right sole, then the left one from touchdown on);
@@ -34,7 +34,6 @@ from .._progress import progress as progress_bar
 from ..model import Contact
 from ..simulation import SimulationResult, simulate
 from ..stepping import StepStabilizer
-from ..viz.step_plots import touchdowns
 from .errors import HumanoidError
 from .ik import FREE_SOLE, STANCE_SOLE, IKTasks
 from .kinematic import CONTROL_PERIOD, IK_SUBSTEPS, HumanoidTrajectory, sole_errors
@@ -202,7 +201,7 @@ def foot_plan(scene: StepScene, controller: StepStabilizer, result: SimulationRe
     Raises:
         HumanoidError: The controller did not take exactly one step.
     """
-    landings = touchdowns(result)
+    landings = result.support_switch_times
     liftoff = liftoff_time(controller, result)
     if len(landings) != 1 or liftoff is None:
         raise HumanoidError(

@@ -17,7 +17,7 @@ from .. import _validation as check
 from ..exceptions import ProblemError, RenderError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
-from ..model.pendulum import integrate_unchecked
+from .cycle import integrate_cycle
 from .push import Push
 
 
@@ -194,22 +194,10 @@ class SimulationResult:
             t0 = float(self.t[i])
             tau = float(np.clip(t - t0, 0.0, self.dt))
             lam = float(self.lambda_i[i])
-            segments = self.cycle_segments(i)  # two CoPs when the foot lands within the cycle
-            events: list[tuple[float, Any]] = [
-                (push.time - t0, push) for push in self.pushes if t0 < push.time < t0 + tau
-            ]
-            events += [(start, cop) for start, cop in segments[1:] if start < tau]
-            c, v = self.com[i].copy(), self.comd[i].copy()
-            now, cop = 0.0, segments[0][1]
-            for offset, event in sorted(events, key=lambda e: e[0]):
-                c, v = integrate_unchecked(c, v, cop, lam, offset - now, self.gravity)
-                now = offset
-                if isinstance(event, Push):
-                    v = v + np.asarray(event.delta_velocity)
-                else:
-                    cop = event
-            coms[n], _ = integrate_unchecked(c, v, cop, lam, tau - now, self.gravity)
-            cops[n] = cop
+            pushes = [(p.time - t0, p.delta_velocity) for p in self.pushes if t0 < p.time < t0 + self.dt]
+            coms[n], _, cops[n] = integrate_cycle(
+                self.com[i], self.comd[i], self.cycle_segments(i), lam, pushes, tau, self.gravity
+            )
             lambdas[n] = lam
         return coms, cops, lambdas
 

@@ -24,38 +24,13 @@ from .. import _validation as check
 from ..control.base import Controller
 from ..exceptions import NoSolutionFound, ProblemError, StateError, VHIPError
 from ..model.contact import Contact
-from ..model.pendulum import integrate_unchecked
+from .cycle import integrate_cycle
 from .push import Push, as_push
 from .result import SimulationResult, is_at_rest
 
 MAX_CYCLES = 200_000
 """Default cap on the number of control cycles of one run (``duration / dt``), so that no call can run
 or allocate without bound (200,000 cycles take about 10 s and 50 MB)."""
-
-
-def _advance(
-    c: NDArray[np.float64],
-    v: NDArray[np.float64],
-    t: float,
-    dt: float,
-    segments: list[tuple[float, NDArray[np.float64]]],
-    lam: float,
-    pending: list[Push],
-    gravity: float,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """State at the end of the cycle [t, t + dt): CoP segments ``(start offset [s], cop [m])`` under
-    one stiffness, the pushes due within the cycle applied at their times (popped from ``pending``)."""
-    now = t
-    for k, (_start, cop) in enumerate(segments):
-        end = t + (segments[k + 1][0] if k + 1 < len(segments) else dt)
-        while pending and pending[0].time < end:
-            push = pending.pop(0)
-            c, v = integrate_unchecked(c, v, cop, lam, push.time - now, gravity)
-            v = v + np.asarray(push.delta_velocity)
-            now = push.time
-        c, v = integrate_unchecked(c, v, cop, lam, end - now, gravity)
-        now = end
-    return c, v
 
 
 def simulate(
@@ -209,7 +184,11 @@ def simulate(
                 contacts.append(touchdown.contact)
             touchdowns.append((t + touchdown.time, contacts.index(touchdown.contact), segments[1][1]))
         with np.errstate(over="ignore", invalid="ignore"):  # an overflow ends the run just below
-            c, v = _advance(c, v, t, dt, segments, lam, pending, gravity)
+            due = []  # the pushes within this cycle (those at its start were applied above)
+            while pending and pending[0].time < t + dt:
+                push = pending.pop(0)
+                due.append((push.time - t, push.delta_velocity))
+            c, v, _ = integrate_cycle(c, v, segments, lam, due, dt, gravity)
         if not (np.isfinite(c).all() and np.isfinite(v).all()):
             failure = (
                 f"t={t:.3f} s: the state overflowed over one control cycle of {dt:g} s "

@@ -43,8 +43,6 @@ TANGENTIAL_RATIO = 0.15
 PLAN_FRICTION = 0.7 / math.sqrt(2.0)
 #: Extra moment arm [m] of the leg joints for the leg line's motion away from its rest direction.
 ARM_ALLOWANCE = 0.02
-#: Where the planning limits come from (:func:`planning_limits`).
-PLAN_SOURCES = PLAN_LIMITS
 #: Leg joints whose torque bounds the stiffness.
 LEG_JOINTS = ("KNEE", "HIP_P", "HIP_R")
 #: DCM feedback gain [s^-1] of the peer.
@@ -118,8 +116,8 @@ def planning_limits(
         cop_margin: Margin the stabilizer keeps to the region's edges [m].
         source: ``"actuation"`` or ``"sole"`` (above).
     """
-    if source not in PLAN_SOURCES:
-        raise ProblemError("plan_limits", source, f"must be one of {', '.join(PLAN_SOURCES)}")
+    if source not in PLAN_LIMITS:
+        raise ProblemError("plan_limits", source, f"must be one of {', '.join(PLAN_LIMITS)}")
     pin = require("pinocchio")
     model, data = robot.model, robot.data
     pin.forwardKinematics(model, data, q)
@@ -236,7 +234,6 @@ __all__ = [
     "COP_MARGIN",
     "LAMBDA_BOUNDS",
     "PLAN_FRICTION",
-    "PLAN_SOURCES",
     "BalanceController",
     "PlanningLimits",
     "planning_limits",

@@ -26,7 +26,6 @@ from numpy.typing import NDArray
 from ...control import DCMController, Stabilizer3D
 from ...exceptions import NoSolutionFound
 from ...model import DEFAULT_GRAVITY, integrate
-from .options import PLAN_LIMITS
 
 #: Direction name -> unit push direction (x forward, y left) for one foot and for two feet.
 DIRECTIONS = {
@@ -322,10 +321,9 @@ def run_study_command(args: Any, progress: bool | None) -> int:
     from ...exceptions import RenderError
     from ..errors import HumanoidOptionError
     from ..render_video import offscreen_gl
+    from .command import plan_limits_option
 
-    plan_limits = getattr(args, "plan_limits", None)
-    if plan_limits is not None and plan_limits not in PLAN_LIMITS:
-        raise HumanoidOptionError(f"--plan-limits {plan_limits}: must be one of {', '.join(PLAN_LIMITS)}")
+    plan_limits = plan_limits_option(args)  # before the folder is made
     try:
         output_folder("--study", args.study)  # before the study: it takes minutes
     except RenderError as exc:
