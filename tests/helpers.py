@@ -52,3 +52,13 @@ def random_problem(rng: np.random.Generator, nb_steps: int = 10) -> vhip.Capture
     w_lo = rng.uniform(1.0, 4.5)
     w_hi = w_lo + rng.uniform(0.0, 2.0)
     return vhip.CaptureProblem(0.1 * G, 2.0 * G, z_f, zbar, zbar_deriv, w_lo, w_hi, nb_steps, G)
+
+
+#: The stepping notes' limits (lambda in [0.1 g, 2 g], rest 0.8 m above the landing point) and feet.
+STEP_LIMITS = {"target_height": 0.8, "lambda_min": LMIN, "lambda_max": LMAX}
+FOOT = (0.12, 0.06)
+
+
+def foot(x: float, y: float = 0.0, z: float = 0.0, rpy=(0.0, 0.0, 0.0)) -> vhip.Contact:
+    """A foot of the stepping notes (half-sizes :data:`FOOT`) at (x, y, z), oriented by ``rpy``."""
+    return vhip.Contact.from_rpy([x, y, z], rpy, half_sizes=FOOT)

@@ -58,6 +58,7 @@ KERNEL_GROUPS: dict[str, tuple[str, ...]] = {
         "vhip.stepping.model",
         "vhip.stepping.core",
         "vhip.stepping.timing",
+        "vhip.stepping.bound",
         "vhip.stepping.verdict",
         "vhip.stepping.plan_kernel",
     ),

@@ -7,19 +7,14 @@ import math
 
 import numpy as np
 import pytest
+from helpers import STEP_LIMITS, G, foot
 
 import vhip
 from vhip.stepping.capturable import landing_pairs, one_step_capturable, one_step_codes, setup
 from vhip.stepping.model import horizontal_vertices, hull_rows
 from vhip.stepping.verdict import SWING_TIME_TOO_LONG, fixed_alpha_codes
 
-G = 9.81
-KW = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
-FOOT = (0.12, 0.06)
-
-
-def foot(x: float, y: float = 0.0, z: float = 0.0, rpy=(0.0, 0.0, 0.0)) -> vhip.Contact:
-    return vhip.Contact.from_rpy([x, y, z], rpy, half_sizes=FOOT)
+KW = STEP_LIMITS
 
 
 def largest(stance, target, speeds, com=(0.0, 0.0, 0.8), min_step_time=0.0):
@@ -148,7 +143,8 @@ def test_stopping_at_the_swing_time_decides_the_same_codes(step_time):
     assert 0 < (full == -1).sum() < full.size  # both verdicts occur
     ok = full == -1
     assert np.all(found[ok] >= step_time) and np.all(found[ok] <= latest[ok] + 1e-12)
-    assert np.array_equal(found[~ok], latest[~ok])  # no plan late enough: the same full search
+    # no plan late enough: the bound that proved it, or the same full search; above the latest step
+    assert np.all(found[~ok] >= latest[~ok] - 1e-9) and np.all(found[~ok] < step_time)
 
 
 def test_in_place_capturable_states_need_no_step_time():

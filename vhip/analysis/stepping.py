@@ -20,6 +20,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .._progress import progress
 from ..model.constants import DEFAULT_GRAVITY
@@ -257,10 +258,49 @@ def walk_staircase(
     }
 
 
+def swing_verdict_times(
+    stance: Contact, target: Contact, com: ArrayLike, speeds: ArrayLike, min_step_time: float, full: bool
+) -> NDArray[np.float64]:
+    """Time [us] of the minimum-swing-time verdict of each forward speed, inside one compiled batch of copies.
+
+    Each state is timed on its own (the batch repeats it, so no Python overhead), because these verdicts
+    range from microseconds (decided by the bound, or a plan found at once) to milliseconds (near the limit).
+    """
+    from ..stepping.capturable import landing_pairs, setup
+    from ..stepping.model import horizontal_vertices
+    from ..stepping.verdict import batch_codes
+
+    data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], min_step_time, 10, G)
+    pairs = landing_pairs(stance, [target])
+    verts = horizontal_vertices(stance)
+    copies = 5
+    codes = np.empty((copies, 1), np.int64)
+    latest = np.empty((copies, 1))
+    coms = np.tile(np.asarray(com, float), (copies, 1))
+    times = []
+    for speed in np.asarray(speeds, float):
+        comds = np.tile([speed, 0.0, 0.0], (copies, 1))
+        args = (
+            coms,
+            comds,
+            verts,
+            len(verts),
+            pairs,
+            data.limits.record,
+            data.limits.grid,
+            min_step_time,
+            full,
+        )
+        times.append(timed(lambda a=args: batch_codes(*a, codes, latest), 3) / copies * 1e6)
+    return np.array(times)
+
+
 def benchmark(repeat: int = 200) -> dict[str, float]:
     """Median timings [us] of the verdicts and plans (N = 10, scenario B, d = 0.45) and map rates [1/s].
 
-    Verdicts are timed per state inside one batched call of 1000 states (no Python overhead);
+    Verdicts without a swing-time limit are timed per state inside one batched call of 1000 states (no
+    Python overhead); with one (T = 0.3 s), each of 100 states of forward speed 0.3-1.9 m/s on its own
+    (:func:`swing_verdict_times`): median, 90th percentile and largest over the states;
     ``plan_*_kernel`` is one compiled plan, ``plan_step`` the public call (validation included).
     """
     from ..stepping.capturable import landing_pairs, setup
@@ -278,22 +318,23 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
     comds = np.zeros((1000, 3))
     comds[:, 0] = rng.uniform(0.3, 1.9, 1000)
     verts = horizontal_vertices(stance)
-    for label, foothold, T, full in (
-        ("flat", target, 0.0, True),
-        ("stairs", stair, 0.0, True),
-        ("swing 0.3 s, full search", target, 0.3, True),
-        ("swing 0.3 s, stop at T", target, 0.3, False),
-    ):
-        data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], T, 10, G)
+    for label, foothold in (("flat", target), ("stairs", stair)):
+        data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], 0.0, 10, G)
         pairs = landing_pairs(stance, [foothold])
         codes = np.empty((1000, 1), np.int64)
         latest = np.empty((1000, 1))
-        m = 1000 if T == 0.0 else 100
-        args = (coms[:m], comds[:m], verts, len(verts), pairs, data.limits.record, data.limits.grid, T, full)
-        outputs = (codes[:m], latest[:m])
+        args = (coms, comds, verts, len(verts), pairs, data.limits.record, data.limits.grid, 0.0, True)
         out[f"verdict {label} [us]"] = (
-            timed(lambda a=args, o=outputs: batch_codes(*a, *o), max(repeat // 20, 3)) / m * 1e6
+            timed(lambda a=args, o=(codes, latest): batch_codes(*a, *o), max(repeat // 20, 3)) / 1000 * 1e6
         )
+    for label, full in (("full search", True), ("stop at T", False)):
+        per_state = swing_verdict_times(stance, target, com, comds[:100, 0], 0.3, full)
+        for stat, value in (
+            ("median", np.median(per_state)),
+            ("p90", np.percentile(per_state, 90)),
+            ("max", per_state.max()),
+        ):
+            out[f"verdict swing 0.3 s, {label}, {stat} [us]"] = float(value)
     data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], 0.0, 10, G)
     buffer = np.empty(21)
     for label, foothold, T, speed in (

@@ -149,9 +149,11 @@ def one_step_codes(
     """Batched verdicts over states (M x 3, or one 3-vector) and footholds (K).
 
     ``full_search`` (with ``min_step_time > 0``): True searches the latest step time to the end;
-    False stops at the first plan that steps at or after ``min_step_time``, which decides the
-    same codes much faster when capturable, but ``latest`` is then only a step time
-    >= ``min_step_time`` (:func:`one_step_capturable` and the stepping controller use it).
+    False stops at the first plan that steps at or after ``min_step_time``, or at a proof that
+    none does (:mod:`vhip.stepping.bound`), which decides the same codes much faster, but
+    ``latest`` is then only a step time >= ``min_step_time``, or for a state that is not
+    capturable an upper bound of its latest step time (:func:`one_step_capturable` and the
+    stepping controller use it).
 
     Returns:
         ``(codes, latest)``, M x K: ``Code.FEASIBLE_VERDICT`` (-1) when

@@ -86,7 +86,8 @@ class FootholdMap:
         capturable: Boolean array of :attr:`FootholdGrid.shape`.
         codes: Verdict codes (-1 capturable, :data:`OVERLAP` for footholds overlapping the stance foot).
         latest: Latest step time [s] when a minimum swing time was given (else -1); with
-            ``full_search=False`` only a step time >= ``min_step_time``.
+            ``full_search=False`` only a step time >= ``min_step_time`` where capturable, and
+            where not, an upper bound of it (below ``min_step_time``).
         full_search: Whether ``latest`` comes from the full search.
         min_step_time: The minimum swing time [s].
         elapsed: Wall time of the batched verdicts [s].
@@ -137,8 +138,9 @@ def foothold_map(
 
     ``full_search`` (with ``min_step_time > 0``): True also finds each capturable foothold's
     latest step time (:attr:`FootholdMap.latest`, drawn by the map figure); False stops each
-    verdict at the first plan that steps late enough: the same verdicts, much faster, and
-    ``latest`` then only a step time >= ``min_step_time``.
+    verdict at the first plan that steps late enough, or at the proof that none does
+    (:mod:`vhip.stepping.bound`): the same verdicts, much faster, and ``latest`` then only a step
+    time >= ``min_step_time``, or an upper bound below it.
 
     Raises:
         ProblemError: Bad parameters or grid (naming the field).

@@ -82,7 +82,8 @@ class StepPlan:
         step_time_range: ``(earliest, latest)`` step times [s] of the plan's
             stiffness profile (equal when the switch ratio is fixed: height
             change or binding limit); when not found, ``latest`` is the latest
-            step time over every plan of the best foothold (-1 if none).
+            step time over every plan of the best foothold, or an upper bound
+            of it when :mod:`vhip.stepping.bound` proved the failure (-1 if none).
         cop_takeoff: CoP on the stance foot until the switch [m], world frame.
         cop_landing: CoP after the switch: the landing contact point [m].
         omega_i: Initial damping [s^-1].
@@ -315,7 +316,7 @@ def plan_pairs(
             status = StepStatus.SWING_TIME_TOO_LONG
             message = (
                 f"every one-step plan lands before the minimum swing time {data.min_step_time:.3g} s "
-                f"(latest possible touchdown {best_latest:.3g} s): allow a quicker step or a nearer foothold"
+                f"(no plan touches down after {best_latest:.3g} s): allow a quicker step or a nearer foothold"
             )
         else:
             status = StepStatus.TOO_FAST

@@ -17,7 +17,8 @@ r"""Compiled one-step plan for one (stance, landing) pair: cost-optimal profile,
    bisection (:math:`t_{sw}` decreases in :math:`\beta`).
 3. **Swing-time limit binding** (:math:`t_{sw}(\beta_{lo}) < T`): the
    latest-step profile (:func:`vhip.stepping.timing.latest_step`) steps at
-   :math:`t_{\max} \geq T` or no plan exists (:data:`SWING_TIME_TOO_LONG`);
+   :math:`t_{\max} \geq T` or no plan exists (:data:`SWING_TIME_TOO_LONG`, decided in
+   microseconds when :func:`vhip.stepping.bound.rejects` proves it, which then gives the bound as ``latest``);
    the controller follows that profile (the most time margin); :func:`vhip.stepping.plan.plan_step`
    takes, between the two profiles, the first blend (stiffnesses mixed linearly,
    then :math:`h = 0` restored along the polytope's extreme points at its
@@ -41,6 +42,7 @@ from ..problem.boundedness import boundedness_residual_scaled, packed_grid, stif
 from ..problem.polytope import extreme_points, fill_rows, linear_status
 from ..problem.status import Code
 from ..solvers.dedicated.kernel import check_rows, optimize_rows, workspace
+from .bound import rejects
 from .core import alpha_rows, beta_range, prepare_rows, state_of
 from .model import MAX_VERTICES
 from .timing import latest_step, latest_step_from, root_between, switch_time
@@ -354,6 +356,9 @@ def plan_pair(
         best = np.empty(n + 1)
         range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
         t_max = -1.0
+        rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
+        if rejected:
+            return _fail(SWING_TIME_TOO_LONG, bound)
         if warm_omega > 0.0:
             t_max, _, _ = latest_step_from(rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best)
         if t_max < min_step_time:

@@ -368,6 +368,14 @@ def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, p
     if h_stiff > target + ROOT_TOLERANCE or h_soft < target - ROOT_TOLERANCE:
         return -1.0
     phi = work[2]
+    if stop_at < math.inf:
+        # a verdict: the blend of the extreme profiles first (one root), often late enough already
+        root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
+        t_seg, _ = switch_time(phi, s, beta)
+        if t_seg >= stop_at:
+            for i in range(n + 1):
+                work[3, i] = phi[i]
+            return t_seg
     t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5], stop_at)
     if t >= stop_at:
         return t

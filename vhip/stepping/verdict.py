@@ -21,6 +21,11 @@ Three cases (:mod:`vhip.stepping.model` has the model):
   searches :math:`\omega_i` (the verdict at each :math:`\omega_i` is exact)
   and maximises the step time over two bang-bang profile families (exact
   roots; tolerance: :math:`\omega_i` to 1e-8 relative, step time to about 1e-9 s).
+  With ``full_search=False`` a "no" is first tried as a proof:
+  :func:`vhip.stepping.bound.rejects` bounds the step time of every plan
+  from above (a relaxation and its Lagrangian dual) and decides in
+  microseconds when the bound is below :math:`T`; the search runs only when
+  it is not.
 
 Kernels return a :class:`vhip.problem.status.Code` value
 (``FEASIBLE_VERDICT`` when capturable) or :data:`SWING_TIME_TOO_LONG`.
@@ -38,6 +43,7 @@ from ..problem.boundedness import boundedness_residual_scaled, packed_grid
 from ..problem.polytope import extreme_points, fill_rows, linear_status
 from ..problem.status import Code
 from ..solvers.dedicated.kernel import check_rows, workspace
+from .bound import rejects
 from .core import alpha_rows, prepare_rows, state_of
 from .model import MAX_VERTICES, hull_rows
 from .timing import latest_step
@@ -143,8 +149,9 @@ def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, full_
         grid: Packed grid (:func:`vhip.problem.boundedness.packed_grid`).
         min_step_time: :math:`T \geq 0` [s].
         full_search: With a swing-time limit, search the latest step time to the end; False: stop at
-            the first plan that steps at or after :math:`T` (the same code, much faster when
-            capturable; ``t_latest`` is then only a step time >= :math:`T`).
+            the first plan that steps at or after :math:`T`, or at a proof that none does (the same
+            code, much faster; ``t_latest`` is then only a step time >= :math:`T`, or when not
+            capturable the upper bound that proved it, or the search's latest step).
         rows: Scratch (:func:`vhip.stepping.core.scratch`).
         best: Output (N + 1): the latest-step profile when ``min_step_time > 0``.
 
@@ -185,10 +192,13 @@ def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, full_
         code, _ = alpha_search(rows, nv, st, limits, grid)
     if code != Code.FEASIBLE_VERDICT.value or not min_step_time > 0.0:
         return code, -1.0
+    range_lo, range_hi = max(w_lo, math.sqrt(limits.lambda_min)), min(w_hi, cap)
+    if not full_search:
+        rejected, bound = rejects(rows, nv, st, limits, range_lo, range_hi, min_step_time)
+        if rejected:
+            return SWING_TIME_TOO_LONG, bound
     stop_at = math.inf if full_search else min_step_time
-    t_latest, _, _ = latest_step(
-        rows, nv, st, limits, grid, max(w_lo, math.sqrt(limits.lambda_min)), min(w_hi, cap), best, stop_at
-    )
+    t_latest, _, _ = latest_step(rows, nv, st, limits, grid, range_lo, range_hi, best, stop_at)
     if t_latest >= min_step_time:
         return Code.FEASIBLE_VERDICT.value, t_latest
     return SWING_TIME_TOO_LONG, t_latest
