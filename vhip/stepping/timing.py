@@ -81,11 +81,15 @@ SCAN_POINTS = 24
 GOLDEN_ITERATIONS = 32
 """Golden-section iterations of the latest-step search (bracket shrunk by 0.618^32 ~ 2e-7)."""
 
+SCAN_GOLDEN_ITERATIONS = 12
+"""Golden-section iterations around the best scan point when the refinement follows (flat ground, a
+step up): bracket shrunk by 0.618^12 ~ 3e-3 there, then :func:`refine` polishes omega_i to 2e-7."""
+
 BETA_ITERATIONS = 24
 r"""Golden-section iterations over :math:`\beta` at each :math:`\omega_i` (step down only)."""
 
-SOFTEN_BISECTIONS = 36
-"""Bisection steps of the softening of the lowest segments (share to 1e-10 of a segment)."""
+SOFTEN_ITERATIONS = 60
+"""Illinois steps at most of the softening of the lowest segments (it stops at :data:`ROOT_TOLERANCE`)."""
 
 ROOT_TOLERANCE = 1e-13
 """|h - h_target| [s] accepted by the root of each profile family."""
@@ -205,21 +209,31 @@ def _bottom_profile(lo, hi, a, stiff, u, phi):
 
 @jit
 def _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi):
-    """Soften the stiff profile from its lowest segments up until h = ``target`` (bisection on the share)."""
+    """Soften the stiff profile from its lowest segments up until h = ``target``.
+
+    h increases with the share ``u`` of softened rows: an Illinois root on ``u`` to
+    :data:`ROOT_TOLERANCE` (at most :data:`SOFTEN_ITERATIONS`), kept on the side h >= target.
+    """
     _bottom_profile(lo, hi, a, stiff, 0.0, phi)
-    if _residual(phi, delta, zg, zdg, target) >= 0.0:
+    f_lo = -_residual(phi, delta, zg, zdg, target)  # decreasing in u
+    if f_lo <= 0.0:
         return
     u_lo, u_hi = 0.0, float(a)
     _bottom_profile(lo, hi, a, stiff, u_hi, phi)
-    if _residual(phi, delta, zg, zdg, target) < 0.0:
+    f_hi = -_residual(phi, delta, zg, zdg, target)
+    if f_hi > 0.0:
         return
-    for _ in range(SOFTEN_BISECTIONS):
-        u = 0.5 * (u_lo + u_hi)
+    side = 0
+    u = u_hi
+    for _ in range(SOFTEN_ITERATIONS):
+        if f_hi == 0.0 or u_hi - u_lo <= 1e-12:
+            break
+        u = secant_point(u_lo, f_lo, u_hi, f_hi)
         _bottom_profile(lo, hi, a, stiff, u, phi)
-        if _residual(phi, delta, zg, zdg, target) < 0.0:
-            u_lo = u
-        else:
-            u_hi = u
+        f = -_residual(phi, delta, zg, zdg, target)
+        if abs(f) <= ROOT_TOLERANCE:
+            return
+        u_lo, f_lo, u_hi, f_hi, side = illinois_update(u, f, u_lo, f_lo, u_hi, f_hi, side)
     _bottom_profile(lo, hi, a, stiff, u_hi, phi)
 
 
@@ -514,7 +528,8 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
         best_t, best_w, best_b = f2, x2, b2
         for i in range(n + 1):
             best[i] = cand[i]
-    for _ in range(GOLDEN_ITERATIONS):
+    # the refinement below polishes omega_i again with the pattern fixed (not for a step down)
+    for _ in range(SCAN_GOLDEN_ITERATIONS if st[6] >= 0.0 else GOLDEN_ITERATIONS):
         if best_t >= stop_at:
             return best_t, best_w, best_b
         if f1 >= f2:
