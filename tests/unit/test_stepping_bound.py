@@ -68,7 +68,7 @@ def test_upper_bound_special_cases():
     assert not envelopes(LMIN, LMAX, 3.0, 3.0, 1.5, 0.05, 0.1, lo_env, hi_env)[2]
 
 
-def _cases(rng, count):
+def _cases(rng, count, lmin=LMIN, lmax=LMAX):
     stance = foot(0.0)
     targets = [foot(0.45), foot(0.3, 0.1, 0.15), foot(0.35, -0.1, -0.12), foot(0.0, 0.3)]
     pairs = landing_pairs(stance, targets)
@@ -83,20 +83,23 @@ def _cases(rng, count):
         st = state_of(com, comd, pair)
         rows = scratch()
         prepare_rows(verts, len(verts), pair, rows)
-        w_lo, w_hi = hull_omega_range(verts, len(verts), st, pair, math.sqrt(LMAX))
-        yield rows, len(verts), st, max(w_lo, math.sqrt(LMIN)), min(w_hi, math.sqrt(LMAX))
+        w_lo, w_hi = hull_omega_range(verts, len(verts), st, pair, math.sqrt(lmax))
+        yield rows, len(verts), st, max(w_lo, math.sqrt(lmin)), min(w_hi, math.sqrt(lmax))
 
 
-def test_bound_is_above_every_latest_step_the_search_finds():
+@pytest.mark.parametrize(
+    ("lmin", "lmax", "height", "nb_steps"), [(LMIN, LMAX, 0.8, 10), (0.3 * G, 1.5 * G, 1.0, 16)]
+)
+def test_bound_is_above_every_latest_step_the_search_finds(lmin, lmax, height, nb_steps):
     """Bounds over intervals of omega_i never fall below a plan the search finds in them (stairs too)."""
-    data = setup(0.8, LMIN, LMAX, 0.3, 10, G)
+    data = setup(height, lmin, lmax, 0.3, nb_steps, G)
     lim, grid = data.limits.record[0], data.limits.grid
     n = grid.shape[1] - 1
     lo, hi, work, cand = np.empty(n + 1), np.empty(n + 1), np.empty((6, n + 1)), np.empty(n + 1)
     rng = np.random.default_rng(1)
     scratch_env = (np.empty((3, 9)), np.empty((3, 9)))
     checked = 0
-    for rows, nv, st, w_lo, w_hi in _cases(rng, 150):
+    for rows, nv, st, w_lo, w_hi in _cases(rng, 150, lmin, lmax):
         if not w_lo < w_hi:
             continue
         for w in np.linspace(w_lo, w_hi, 13):

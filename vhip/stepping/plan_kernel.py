@@ -356,12 +356,12 @@ def plan_pair(
         best = np.empty(n + 1)
         range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
         t_max = -1.0
-        rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
-        if rejected:
-            return _fail(SWING_TIME_TOO_LONG, bound)
-        if warm_omega > 0.0:
+        if warm_omega > 0.0:  # the previous cycle's latest step, refined: usually enough
             t_max, _, _ = latest_step_from(rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best)
         if t_max < min_step_time:
+            rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
+            if rejected:
+                return _fail(SWING_TIME_TOO_LONG, bound)
             t_max, _, _ = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best, math.inf)
         if t_max < min_step_time:
             return _fail(SWING_TIME_TOO_LONG, t_max)

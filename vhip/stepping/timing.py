@@ -81,10 +81,6 @@ SCAN_POINTS = 24
 GOLDEN_ITERATIONS = 32
 """Golden-section iterations of the latest-step search (bracket shrunk by 0.618^32 ~ 2e-7)."""
 
-SCAN_GOLDEN_ITERATIONS = 12
-"""Golden-section iterations around the best scan point when the refinement follows (flat ground, a
-step up): bracket shrunk by 0.618^12 ~ 3e-3 there, then :func:`refine` polishes omega_i to 2e-7."""
-
 BETA_ITERATIONS = 24
 r"""Golden-section iterations over :math:`\beta` at each :math:`\omega_i` (step down only)."""
 
@@ -528,8 +524,7 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
         best_t, best_w, best_b = f2, x2, b2
         for i in range(n + 1):
             best[i] = cand[i]
-    # the refinement below polishes omega_i again with the pattern fixed (not for a step down)
-    for _ in range(SCAN_GOLDEN_ITERATIONS if st[6] >= 0.0 else GOLDEN_ITERATIONS):
+    for _ in range(GOLDEN_ITERATIONS):
         if best_t >= stop_at:
             return best_t, best_w, best_b
         if f1 >= f2:

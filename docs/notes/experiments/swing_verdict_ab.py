@@ -7,17 +7,23 @@ on the same machine (quoted in docs/notes/stepping.md, "Timings"):
 
     PYTHONPATH=/path/to/old/checkout python docs/notes/experiments/swing_verdict_ab.py
     PYTHONPATH=/path/to/new/checkout python docs/notes/experiments/swing_verdict_ab.py
+
+``--closed-loop`` instead times the stepping controller's plans per cycle (``StepStabilizer.plan_times``,
+B, d = 0.45, T = 0.3 s, at 0.8, 0.9 and 0.95 m/s; median and largest per run, medians of 3 runs).
 """
 
 from __future__ import annotations
 
+import sys
 import time
 
 import numpy as np
 
 import vhip
-from vhip.analysis.stepping import LIMITS, G, scenario
+from vhip.analysis.stepping import DT, LIMITS, G, scenario
+from vhip.simulation.simulate import simulate
 from vhip.stepping.capturable import landing_pairs, setup
+from vhip.stepping.controller import StepStabilizer
 from vhip.stepping.maps import FootholdGrid, foothold_map
 from vhip.stepping.model import horizontal_vertices
 from vhip.stepping.verdict import batch_codes
@@ -47,8 +53,26 @@ def per_state_times(copies: int = 5) -> np.ndarray:
     return np.array(times)
 
 
+def closed_loop_times() -> None:
+    """Plan time per cycle of the stepping controller, median and largest of a run (medians of 3 runs)."""
+    for speed in (0.8, 0.9, 0.95):
+        medians, largest = [], []
+        for _ in range(3):
+            stance, target, com = scenario("B", 0.45)
+            controller = StepStabilizer(stance, [target], min_step_time=0.3, dt=DT, **LIMITS)
+            simulate(controller, com, [speed, 0.0, 0.0], dt=DT, duration=6.0, stop_at_rest=True)
+            times = np.array(controller.plan_times) * 1e6
+            medians.append(np.median(times))
+            largest.append(times.max())
+        median, most = np.median(medians), np.median(largest)
+        print(f"{speed} m/s: {len(times)} plans, median {median:.0f} us, max {most:.0f} us")
+
+
 def main() -> None:
     print(vhip.__file__)
+    if "--closed-loop" in sys.argv[1:]:
+        closed_loop_times()
+        return
     t = per_state_times()
     print(
         f"stop at T: median {np.median(t):.1f} us, p90 {np.percentile(t, 90):.1f} us, "
