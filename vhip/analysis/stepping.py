@@ -266,10 +266,12 @@ def swing_verdict_times(
     Each state is timed on its own (the batch repeats it, so no Python overhead), because these verdicts
     range from microseconds (decided by the bound, or a plan found at once) to milliseconds (near the limit).
     """
+    from .._jit import ensure_compiled
     from ..stepping.capturable import landing_pairs, setup
     from ..stepping.model import horizontal_vertices
     from ..stepping.verdict import batch_codes
 
+    ensure_compiled("stepping")  # the kernels are called directly: purge a cache of other sources first
     data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], min_step_time, 10, G)
     pairs = landing_pairs(stance, [target])
     verts = horizontal_vertices(stance)
@@ -303,6 +305,7 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
     (:func:`swing_verdict_times`): median, 90th percentile and largest over the states;
     ``plan_*_kernel`` is one compiled plan, ``plan_step`` the public call (validation included).
     """
+    from .._jit import ensure_compiled
     from ..stepping.capturable import landing_pairs, setup
     from ..stepping.maps import FootholdGrid, foothold_map
     from ..stepping.model import horizontal_vertices
@@ -310,6 +313,7 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
     from ..stepping.plan_kernel import plan_pair
     from ..stepping.verdict import batch_codes
 
+    ensure_compiled("stepping")  # the kernels are called directly: purge a cache of other sources first
     stance, target, com = scenario("B", 0.45)
     stair = Contact([0.3, 0.0, 0.15], half_sizes=FOOT)
     out: dict[str, float] = {}

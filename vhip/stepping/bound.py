@@ -51,8 +51,10 @@ its largest value, so one bound covers the interval. :func:`rejects`
 splits :math:`[\omega_{\min}, \omega_{\max}]` until every piece is proved
 to step before :math:`T`, or gives up (:data:`MAX_DEPTH`).
 
-On the scenarios of docs/notes/stepping.md the bound is 5-20% above the
-latest step that :func:`~vhip.stepping.timing.latest_step` finds.
+The bound is 15-25% above the latest step that
+:func:`~vhip.stepping.timing.latest_step` finds for footholds straight
+ahead, and up to 70% for diagonal ones, where the N segments, which it
+ignores, limit the latest step (measurements in docs/notes/stepping.md).
 """
 
 from __future__ import annotations

@@ -208,7 +208,8 @@ def _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi):
     """Soften the stiff profile from its lowest segments up until h = ``target``.
 
     h increases with the share ``u`` of softened rows: an Illinois root on ``u`` to
-    :data:`ROOT_TOLERANCE` (at most :data:`SOFTEN_ITERATIONS`), kept on the side h >= target.
+    :data:`ROOT_TOLERANCE` (at most :data:`SOFTEN_ITERATIONS` steps, then the end of the bracket
+    where h >= target).
     """
     _bottom_profile(lo, hi, a, stiff, 0.0, phi)
     f_lo = -_residual(phi, delta, zg, zdg, target)  # decreasing in u
@@ -220,7 +221,6 @@ def _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi):
     if f_hi > 0.0:
         return
     side = 0
-    u = u_hi
     for _ in range(SOFTEN_ITERATIONS):
         if f_hi == 0.0 or u_hi - u_lo <= 1e-12:
             break
@@ -371,15 +371,18 @@ def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
 def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at):
     """Latest step at fixed omega_i and beta (profile in ``work[3]``), or -1 if h cannot reach its target.
 
-    ``stop_at`` [s]: stop at the first profile that steps at or after it (see :func:`latest_at`).
+    ``stop_at`` [s]: stop at the first profile that steps at or after it (see :func:`latest_at`); a
+    verdict (finite ``stop_at``) tries the blend of the extreme profiles first. The candidates, and so
+    the result, are the same either way.
     """
     n = lo.shape[0] - 1
     target = -dh * beta / g
     if h_stiff > target + ROOT_TOLERANCE or h_soft < target - ROOT_TOLERANCE:
         return -1.0
     phi = work[2]
-    if stop_at < math.inf:
-        # a verdict: the blend of the extreme profiles first (one root), often late enough already
+    verdict = stop_at < math.inf
+    if verdict:
+        # the blend of the extreme profiles first (one root): often late enough already
         root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
         t_seg, _ = switch_time(phi, s, beta)
         if t_seg >= stop_at:
@@ -389,9 +392,12 @@ def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, p
     t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5], stop_at)
     if t >= stop_at:
         return t
-    root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
-    t_seg, _ = switch_time(phi, s, beta)
+    if not verdict:
+        root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
+        t_seg, _ = switch_time(phi, s, beta)
     if t_seg > t:
+        if verdict:  # latest_at has overwritten the blend
+            root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
         t = t_seg
         for i in range(n + 1):
             work[3, i] = phi[i]

@@ -20,6 +20,7 @@ import time
 import numpy as np
 
 import vhip
+from vhip._jit import ensure_compiled
 from vhip.analysis.stepping import DT, LIMITS, G, scenario
 from vhip.simulation.simulate import simulate
 from vhip.stepping.capturable import landing_pairs, setup
@@ -31,6 +32,7 @@ from vhip.stepping.verdict import batch_codes
 
 def per_state_times(copies: int = 5) -> np.ndarray:
     """Time [us] of each state's verdict (the batch repeats the state ``copies`` times)."""
+    ensure_compiled("stepping")  # the kernel is called directly: purge a cache of other sources first
     stance, target, com = scenario("B", 0.45)
     verts = horizontal_vertices(stance)
     data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], 0.3, 10, G)
