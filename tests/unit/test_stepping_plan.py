@@ -6,17 +6,12 @@ import math
 
 import numpy as np
 import pytest
+from helpers import FOOT, STEP_LIMITS, foot
 
 import vhip
 from vhip.stepping.plan import StepStatus, plan_step
 
-G = 9.81
-KW = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
-FOOT = (0.12, 0.06)
-
-
-def foot(x: float, y: float = 0.0, z: float = 0.0) -> vhip.Contact:
-    return vhip.Contact([x, y, z], half_sizes=FOOT)
+KW = STEP_LIMITS
 
 
 def test_plan_found_with_consistent_fields():

@@ -64,7 +64,8 @@ import math
 import numpy as np
 
 from .._jit import jit, warmup
-from .core import ROW_A0, ROW_A1, ROW_BS
+from .core import stance_row
+from .timing import segment_time
 
 MAX_DEPTH = 6
 r"""Halvings of the :math:`\omega_i` range by :func:`rejects` (at most :math:`2^6` pieces)."""
@@ -80,21 +81,17 @@ MARGIN = 1e-9
 
 
 @jit(inline="always")
-def _sqrt_pos(x: float) -> float:
-    return math.sqrt(x) if x > 0.0 else 0.0
-
-
-@jit(inline="always")
 def _piece(p: float, q: float, a: float, b: float) -> tuple[float, float]:
-    r""":math:`\int_p^q ds / \sqrt{a + b s^2}` and :math:`\int_p^q s \, ds / \sqrt{a + b s^2}`, b > 0."""
+    r""":math:`\int_p^q ds / \sqrt{\varphi}` [s] (Eq. (53), :func:`~vhip.stepping.timing.segment_time`) and
+    :math:`\int_p^q s \, ds / \sqrt{\varphi}` on :math:`\varphi = a + b s^2`, b > 0."""
     if not q > p:
         return 0.0, 0.0
-    rb = math.sqrt(b)
-    fp = _sqrt_pos(a + b * p * p)
-    fq = _sqrt_pos(a + b * q * q)
-    lower = rb * p + fp
-    j0 = math.log((rb * q + fq) / lower) / rb if lower > 0.0 else math.inf
-    return j0, (fq - fp) / b
+    phi_p = max(a + b * p * p, 0.0)
+    phi_q = max(a + b * q * q, 0.0)
+    j1 = (math.sqrt(phi_q) - math.sqrt(phi_p)) / b
+    if not math.sqrt(b) * p + math.sqrt(phi_p) > 0.0:
+        return math.inf, j1  # 1 / sqrt(phi) is not integrable at s = 0 with phi(0) = 0
+    return segment_time(phi_p, phi_q, p, q, b), j1
 
 
 @jit(inline="always")
@@ -319,13 +316,10 @@ def upper_bound(beta, height, lo_env, count_lo, hi_env, count_hi, threshold) -> 
 @jit(inline="always")
 def _least_beta(rows, nv, st, omega_a, omega_b) -> float:
     r"""A lower bound of :math:`\beta` over :math:`\omega_i \in [\omega_a, \omega_b]`."""
-    cx, cy, vx, vy = st[0], st[1], st[2], st[3]
     least = 0.0
     for r in range(nv):
-        br = rows[ROW_BS, r]
-        if br < 0.0:
-            u = br - (rows[ROW_A0, r] * cx + rows[ROW_A1, r] * cy)
-            w = rows[ROW_A0, r] * vx + rows[ROW_A1, r] * vy
+        br, u, w = stance_row(rows, r, st[0], st[1], st[2], st[3])
+        if br < 0.0:  # beta >= (u omega - w) / br, affine in omega: least at an end of the range
             least = max(least, min((u * omega_a - w) / br, (u * omega_b - w) / br))
     return least
 

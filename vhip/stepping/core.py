@@ -75,6 +75,15 @@ def prepare_rows(verts, nv, pair, rows) -> None:
 
 
 @jit(inline="always")
+def stance_row(rows, r, cx, cy, vx, vy) -> tuple[float, float, float]:
+    r"""Coefficients ``(b_r, u_r, w_r)`` of stance row r, :math:`u_r \omega_i - b_r \beta \geq w_r`."""
+    a0 = rows[ROW_A0, r]
+    a1 = rows[ROW_A1, r]
+    br = rows[ROW_BS, r]
+    return br, br - (a0 * cx + a1 * cy), a0 * vx + a1 * vy
+
+
+@jit(inline="always")
 def beta_range(rows, nv, cx, cy, vx, vy, omega) -> tuple[float, float]:
     r"""Range of :math:`\beta = \alpha \omega_i` allowed by the stance rows at :math:`\omega_i` [s^-1].
 
@@ -86,11 +95,7 @@ def beta_range(rows, nv, cx, cy, vx, vy, omega) -> tuple[float, float]:
     lo = 0.0
     hi = omega
     for r in range(nv):
-        a0 = rows[ROW_A0, r]
-        a1 = rows[ROW_A1, r]
-        br = rows[ROW_BS, r]
-        u = br - (a0 * cx + a1 * cy)
-        w = a0 * vx + a1 * vy
+        br, u, w = stance_row(rows, r, cx, cy, vx, vy)
         if br > 0.0:
             hi = min(hi, (u * omega - w) / br)
         elif br < 0.0:
@@ -170,4 +175,13 @@ def _warm(verts, pair, limits, grid, rows):
     return alpha_rows(rows, 4, st, 0.3, limits[0], grid[1, :n], lo, hi)
 
 
-__all__ = ["NB_SCRATCH", "OneStepState", "alpha_rows", "beta_range", "prepare_rows", "scratch", "state_of"]
+__all__ = [
+    "NB_SCRATCH",
+    "OneStepState",
+    "alpha_rows",
+    "beta_range",
+    "prepare_rows",
+    "scratch",
+    "stance_row",
+    "state_of",
+]

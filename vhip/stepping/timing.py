@@ -371,37 +371,28 @@ def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
 def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at):
     """Latest step at fixed omega_i and beta (profile in ``work[3]``), or -1 if h cannot reach its target.
 
-    ``stop_at`` [s]: stop at the first profile that steps at or after it (see :func:`latest_at`); a
-    verdict (finite ``stop_at``) tries the blend of the extreme profiles first. The candidates, and so
-    the result, are the same either way.
+    ``stop_at`` [s]: stop at the first profile that steps at or after it (see :func:`latest_at`). The
+    blend of the extreme profiles is tried first, so that a verdict may stop there.
     """
     n = lo.shape[0] - 1
     target = -dh * beta / g
     if h_stiff > target + ROOT_TOLERANCE or h_soft < target - ROOT_TOLERANCE:
         return -1.0
     phi = work[2]
-    verdict = stop_at < math.inf
-    if verdict:
-        # the blend of the extreme profiles first (one root): often late enough already
-        root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
-        t_seg, _ = switch_time(phi, s, beta)
-        if t_seg >= stop_at:
-            for i in range(n + 1):
-                work[3, i] = phi[i]
-            return t_seg
-    t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5], stop_at)
-    if t >= stop_at:
-        return t
-    if not verdict:
-        root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
-        t_seg, _ = switch_time(phi, s, beta)
-    if t_seg > t:
-        if verdict:  # latest_at has overwritten the blend
-            root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
-        t = t_seg
+    # the blend of the extreme profiles first (one root): a verdict often stops there
+    root_between(phi_min, phi_max, delta, zg, zdg, target, phi)
+    t_seg, _ = switch_time(phi, s, beta)
+    if t_seg >= stop_at:
         for i in range(n + 1):
             work[3, i] = phi[i]
-    return t
+        return t_seg
+    t = latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, work[3], work[4], work[5], stop_at)
+    if t >= stop_at or not t_seg > t:
+        return t
+    root_between(phi_min, phi_max, delta, zg, zdg, target, phi)  # latest_at has overwritten it
+    for i in range(n + 1):
+        work[3, i] = phi[i]
+    return t_seg
 
 
 @jit
