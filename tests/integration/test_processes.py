@@ -16,6 +16,7 @@ FORK = textwrap.dedent(
     import multiprocessing as mp
     import numpy as np
     import vhip
+    from vhip.stepping import FootholdGrid, foothold_map
 
     def batch(k):
         heights = np.linspace(0.6, 1.0, 100)
@@ -26,10 +27,18 @@ FORK = textwrap.dedent(
         ctrl = vhip.Stabilizer3D(foot, 0.8, 0.981, 19.62)
         return ctrl.compute([-0.1, 0, 0.8], [0.35 + 0.01 * k, 0, 0]).lambda_i
 
+    def footholds(k):
+        stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+        grid = FootholdGrid(x=np.linspace(0.2, 0.6, 9), y=np.linspace(-0.2, 0.2, 5))
+        kw = dict(min_step_time=0.3, target_height=0.8, lambda_min=0.981, lambda_max=19.62)
+        fmap = foothold_map(stance, grid, [0, 0, 0.8], [0.8 + 0.05 * k, 0, 0], **kw)
+        return int(fmap.capturable.sum())
+
     if __name__ == "__main__":
-        parent = [batch(k) for k in range(3)], [cycle(k) for k in range(3)]  # the parent used every kernel
+        kinds = (batch, cycle, footholds)
+        parent = [[f(k) for k in range(3)] for f in kinds]  # the parent used every kernel
         with mp.get_context("fork").Pool(2) as pool:
-            children = pool.map(batch, range(3)), pool.map(cycle, range(3))
+            children = [pool.map(f, range(3)) for f in kinds]
         print("same" if children == parent else f"differ {children} {parent}")
     """
 )
@@ -58,6 +67,34 @@ THREADS = textwrap.dedent(
 )
 
 
+MAP_THREADS = textwrap.dedent(
+    """
+    import threading
+    import numpy as np
+    import vhip
+    from vhip.stepping import FootholdGrid, foothold_map
+
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    grid = FootholdGrid(x=np.linspace(0.2, 0.6, 9), y=np.linspace(-0.2, 0.2, 5))
+    kw = dict(min_step_time=0.3, target_height=0.8, lambda_min=0.981, lambda_max=19.62, full_search=False)
+    serial = foothold_map(stance, grid, [0, 0, 0.8], [0.8, 0, 0], **kw).codes.tobytes()
+    out = []
+
+    def work():
+        for _ in range(3):
+            fmap = foothold_map(stance, grid, [0, 0, 0.8], [0.8, 0, 0], **kw)
+            out.append(fmap.codes.tobytes() == serial)
+
+    threads = [threading.Thread(target=work) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    print("same" if len(out) == 12 and all(out) else f"differ {out}")
+    """
+)
+
+
 def _run(code: str, tmp_path, **env: str) -> subprocess.CompletedProcess:
     script = tmp_path / "child.py"
     script.write_text(code)
@@ -75,4 +112,9 @@ def test_forked_children_solve_after_the_parent_did(tmp_path):
 
 def test_batch_from_threads_under_the_workqueue_layer(tmp_path):
     proc = _run(THREADS, tmp_path, NUMBA_THREADING_LAYER="workqueue")
+    assert proc.returncode == 0 and proc.stdout.strip() == "same", proc.stdout + proc.stderr
+
+
+def test_foothold_maps_from_threads_under_the_workqueue_layer(tmp_path):
+    proc = _run(MAP_THREADS, tmp_path, NUMBA_THREADING_LAYER="workqueue")
     assert proc.returncode == 0 and proc.stdout.strip() == "same", proc.stdout + proc.stderr

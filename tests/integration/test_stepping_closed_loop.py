@@ -24,11 +24,14 @@ def check_controls(result):
     assert np.all(result.lambda_i <= KW["lambda_max"] * (1 + 1e-12))
 
 
-@pytest.mark.parametrize(("name", "low", "high"), [("B", 0.40, 1.95), ("A", 0.60, 2.80)])
-def test_sweep_rest_exactly_when_the_verdict_says_so(name, low, high):
-    """The notes' two scenarios at 0.01 m/s, d = 0.30 (A) / 0.45 (B), no swing-time limit: 0 mismatches."""
+@pytest.mark.parametrize(
+    ("name", "step_time", "low", "high"),
+    [("B", 0.0, 0.40, 1.95), ("A", 0.0, 0.60, 2.80), ("B", 0.3, 0.30, 2.00)],
+)
+def test_sweep_rest_exactly_when_the_verdict_says_so(name, step_time, low, high):
+    """The notes' two scenarios at 0.01 m/s, d = 0.30 (A) / 0.45 (B): 0 mismatches (B also with T = 0.3 s)."""
     distance = 0.45 if name == "B" else 0.30
-    result = study.sweep(name, distance, 0.0, study.speeds(low, high))
+    result = study.sweep(name, distance, step_time, study.speeds(low, high))
     assert result.mismatches.size == 0, result.mismatches
     assert result.verdict.any() and not result.verdict.all()
     assert result.cop_margin >= -1e-9
@@ -43,18 +46,55 @@ def touchdown_time(result):
 
 @pytest.mark.parametrize("step_time", [0.2, 0.3, 0.4])
 def test_swing_time_limit_in_closed_loop(step_time):
-    """B, d = 0.45: within 0.02 m/s of the first-cycle limit, the touchdown not before the swing time.
+    """B, d = 0.45: the closed-loop limit is the first-cycle limit, the touchdown not before the swing time.
 
     The foot lands within a cycle at the planned time (``Controls.touchdown``), so the comparison
     is the first-cycle verdict of the swing time itself (0.2 s is not a multiple of dt = 0.03 s).
     """
     first_cycle = study.verdict_range("B", 0.45, step_time, study.speeds(0.5, 1.5))[1]
     limit = study.closed_loop_limit("B", 0.45, step_time, first_cycle)
-    assert first_cycle - 0.02 <= limit <= first_cycle
+    assert limit == first_cycle
     result = study.run("B", 0.45, step_time, limit)
     assert study.came_to_rest(result)
     assert touchdown_time(result) >= step_time - 1e-9
     check_controls(result)
+
+
+@pytest.mark.parametrize(("name", "distance", "step_time"), [("B", 0.60, 0.2), ("A", 0.45, 0.4)])
+def test_finer_swing_grid_reaches_the_first_cycle_limit(name, distance, step_time):
+    """Replanning on the grid of N alone loses swing time; the 2N grid brings the limit state to rest.
+
+    At the first-cycle limit the swing replans at N = 10 fall short of the swing time left (the
+    grid in s moves along the trajectory), the default ``swing_refinements`` finds a plan at N = 20.
+    """
+    stance, target, com = study.scenario(name, distance)
+    first_cycle = study.verdict_range(name, distance, step_time, study.speeds(1.3, 2.4))[1]
+
+    def run(refinements, speed):
+        controller = vhip.StepStabilizer(
+            stance, [target], min_step_time=step_time, dt=study.DT, swing_refinements=refinements, **KW
+        )
+        grids = set()
+        compute = controller.compute
+
+        def traced(c, v):
+            try:
+                return compute(c, v)
+            finally:
+                grids.add(controller.swing_nb_steps)
+
+        controller.compute = traced
+        result = vhip.simulate(controller, com, [speed, 0, 0], dt=study.DT, duration=6.0, stop_at_rest=True)
+        return result, grids
+
+    refined, grids = run((2,), first_cycle)
+    assert study.came_to_rest(refined) and grids == {10, 20}
+    assert touchdown_time(refined) >= step_time - 1e-9
+    check_controls(refined)
+    coarse, grids = run((), first_cycle)
+    assert not study.came_to_rest(coarse) and grids == {10}
+    too_fast, _ = run((2,), round(first_cycle + 0.01, 2))  # the step is decided on the grid of N
+    assert not study.came_to_rest(too_fast)
 
 
 def test_touchdown_within_a_cycle():

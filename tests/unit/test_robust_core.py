@@ -244,6 +244,20 @@ def test_step_time_is_bounded():
                             min_step_time=1e308)  # fmt: skip
 
 
+@pytest.mark.parametrize(
+    ("value", "field"),
+    [("2", "swing_refinements"), (5, "swing_refinements"), ([1], r"swing_refinements\[0\]"),
+     ([2, 2.5], r"swing_refinements\[1\]"), ([4, 2], "swing_refinements"),
+     ([True], r"swing_refinements\[0\]"), ([200], r"swing_refinements\[0\]")],
+)  # fmt: skip
+def test_step_stabilizer_rejects_bad_swing_refinements(value, field):
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.45, 0.1, 0], half_sizes=(0.12, 0.06))
+    with pytest.raises(vhip.ProblemError, match=field):
+        vhip.StepStabilizer(stance, [target], target_height=0.8, lambda_min=0.981, lambda_max=19.62,
+                            swing_refinements=value)  # fmt: skip
+
+
 def test_a_state_the_controller_cannot_act_on_is_a_recorded_failure():
     """Sweeps (vhip compare) count such states as not recovered: simulate records, it does not raise."""
     contact = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))

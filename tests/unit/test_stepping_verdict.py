@@ -10,9 +10,10 @@ import pytest
 from helpers import STEP_LIMITS, G, foot
 
 import vhip
+from vhip._parallel import one_core
 from vhip.stepping.capturable import landing_pairs, one_step_capturable, one_step_codes, setup
 from vhip.stepping.model import horizontal_vertices, hull_rows
-from vhip.stepping.verdict import SWING_TIME_TOO_LONG, fixed_alpha_codes
+from vhip.stepping.verdict import SWING_TIME_TOO_LONG, batch_codes, fixed_alpha_codes, parallel_codes
 
 KW = STEP_LIMITS
 
@@ -145,6 +146,37 @@ def test_stopping_at_the_swing_time_decides_the_same_codes(step_time):
     assert np.all(found[ok] >= step_time) and np.all(found[ok] <= latest[ok] + 1e-12)
     # no plan late enough: the bound that proved it, or the same full search; above the latest step
     assert np.all(found[~ok] >= latest[~ok] - 1e-9) and np.all(found[~ok] < step_time)
+
+
+@pytest.mark.parametrize("full_search", [True, False])
+def test_batches_over_the_cores_give_the_serial_results(full_search):
+    """parallel_codes (items to the first free thread; its one-core copy too) = batch_codes, bit for bit."""
+    rng = np.random.default_rng(5)
+    stance = foot(0.0)
+    pairs = landing_pairs(stance, [foot(0.3), foot(0.45, 0.1), foot(0.4, -0.15, 0.1), foot(0.35, 0.0, -0.1)])
+    m = 23  # 92 verdicts: 12 items of CODES_CHUNK = 8, the last one short
+    coms = np.column_stack([rng.uniform(-0.3, 0.1, m), rng.uniform(-0.1, 0.1, m), rng.uniform(0.7, 0.9, m)])
+    comds = np.column_stack([rng.uniform(0.2, 2.0, m), rng.uniform(-0.3, 0.3, m), rng.uniform(-0.3, 0.3, m)])
+    data = setup(0.8, KW["lambda_min"], KW["lambda_max"], 0.3, 10, G)
+    verts = horizontal_vertices(stance)
+    args = (coms, comds, verts, len(verts), pairs, data.limits.record, data.limits.grid, 0.3, full_search)
+    results = []
+    for run in (batch_codes, parallel_codes, lambda *a: one_core_codes(*a)):
+        codes, latest = np.full((m, 4), 99, np.int64), np.full((m, 4), np.nan)
+        run(*args, codes, latest)
+        results.append((codes, latest))
+    for codes, latest in results[1:]:
+        assert np.array_equal(codes, results[0][0]) and np.array_equal(latest, results[0][1])
+    assert 0 < (results[0][0] == -1).sum() < results[0][0].size
+    public, _ = one_step_codes(
+        stance, [foot(0.3)], coms, comds, min_step_time=0.3, full_search=full_search, **KW
+    )
+    assert np.array_equal(public[:, 0], results[0][0][:, 0])  # 23 verdicts: the public call goes parallel
+
+
+def one_core_codes(*args):
+    with one_core():
+        parallel_codes(*args)
 
 
 def test_in_place_capturable_states_need_no_step_time():

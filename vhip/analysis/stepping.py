@@ -266,6 +266,7 @@ def swing_verdict_times(
     Each state is timed on its own (the batch repeats it, so no Python overhead), because these verdicts
     range from microseconds (decided by the bound, or a plan found at once) to milliseconds (near the limit).
     """
+
     from .._jit import ensure_compiled
     from ..stepping.capturable import landing_pairs, setup
     from ..stepping.model import horizontal_vertices
@@ -304,7 +305,11 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
     Python overhead); with one (T = 0.3 s), each of 100 states of forward speed 0.3-1.9 m/s on its own
     (:func:`swing_verdict_times`): median, 90th percentile and largest over the states;
     ``plan_*_kernel`` is one compiled plan, ``plan_step`` the public call (validation included).
+    Maps with a swing-time limit run over numba's threads (``threads``) and on one thread
+    (medians of 3 maps).
     """
+    import numba
+
     from .._jit import ensure_compiled
     from ..stepping.capturable import landing_pairs, setup
     from ..stepping.maps import FootholdGrid, foothold_map
@@ -377,11 +382,22 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
     fmap = foothold_map(stance, grid, com, [1.0, 0, 0], **LIMITS)
     out["foothold map T = 0 [footholds/s]"] = fmap.rate
     small = FootholdGrid(x=np.linspace(-0.8, 0.8, 41), y=np.linspace(-0.6, 0.6, 31))
-    for full in (True, False):
-        name = "full search" if full else "stop at T"
-        out[f"foothold map T = 0.3 s, {name} [footholds/s]"] = foothold_map(
-            stance, small, com, [0.8, 0, 0], min_step_time=0.3, full_search=full, **LIMITS
-        ).rate
+    threads = numba.get_num_threads()
+    out["threads"] = threads
+    try:
+        for count, suffix in ((threads, ""), (1, ", 1 thread")):
+            numba.set_num_threads(count)
+            for full in (True, False):
+                name = "full search" if full else "stop at T"
+                rates = [
+                    foothold_map(
+                        stance, small, com, [0.8, 0, 0], min_step_time=0.3, full_search=full, **LIMITS
+                    ).rate
+                    for _ in range(3)
+                ]
+                out[f"foothold map T = 0.3 s, {name}{suffix} [footholds/s]"] = float(np.median(rates))
+    finally:
+        numba.set_num_threads(threads)
     return out
 
 

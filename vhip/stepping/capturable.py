@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from typing import Any, NamedTuple
 
 import numpy as np
+from numba import get_num_threads
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _validation as check
@@ -23,7 +24,7 @@ from ..model.contact import Contact
 from ..problem.capture_problem import ProblemLimits
 from ..problem.status import Code
 from .model import PAIR_DTYPE, check_landing, check_stance, horizontal_vertices, pair_record
-from .verdict import batch_codes
+from .verdict import batch_codes, parallel_codes
 
 
 class StepSetup(NamedTuple):
@@ -32,6 +33,12 @@ class StepSetup(NamedTuple):
     limits: ProblemLimits
     min_step_time: float
 
+
+PARALLEL_MIN_VERDICTS = 16
+"""Batches of at least this many verdicts (states x footholds) with a swing-time limit run over
+the cores (:mod:`vhip._parallel`); smaller ones, such as the controller's, and those without a
+limit (about 1 us per verdict: two threads were no faster, docs/notes/stepping.md) run on the
+calling thread."""
 
 MAX_STEP_TIME = 10.0
 """Largest ``min_step_time`` accepted [s]: a swing longer than this is no step (and the cycle
@@ -183,12 +190,15 @@ def codes_for(
     data: StepSetup,
     full_search: bool = True,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
-    """:func:`one_step_codes` on validated data (the compiled batch)."""
+    """:func:`one_step_codes` on validated data (the compiled batch; see :data:`PARALLEL_MIN_VERDICTS`).
+
+    Thread-safe. The batches over the cores run one at a time in a process (they use every core).
+    """
     ensure_compiled("stepping")
     verts = horizontal_vertices(stance)
     codes = np.empty((len(coms), len(pairs)), np.int64)
     latest = np.empty((len(coms), len(pairs)))
-    batch_codes(
+    args = (
         coms,
         comds,
         verts,
@@ -201,6 +211,10 @@ def codes_for(
         codes,
         latest,
     )
+    if data.min_step_time > 0.0 and codes.size >= PARALLEL_MIN_VERDICTS and get_num_threads() > 1:
+        parallel_codes(*args)
+    else:
+        batch_codes(*args)
     return codes, latest
 
 
@@ -215,4 +229,12 @@ def _states(field: str, value: Any) -> NDArray[np.float64]:
     return np.ascontiguousarray(arr)
 
 
-__all__ = ["StepSetup", "codes_for", "landing_pairs", "one_step_capturable", "one_step_codes", "setup"]
+__all__ = [
+    "PARALLEL_MIN_VERDICTS",
+    "StepSetup",
+    "codes_for",
+    "landing_pairs",
+    "one_step_capturable",
+    "one_step_codes",
+    "setup",
+]

@@ -12,8 +12,13 @@ Each control cycle (period ``dt``):
    recomputed every cycle from the measured state, with the swing time left
    (``min_step_time`` minus the time since lift-off; on a stair rounded up
    to whole cycles) as its minimum step time; its takeoff CoP (on the
-   stance foot) and stiffness are applied. Should the committed foothold
-   stop working, every candidate is tried again (the swing foot is redirected).
+   stance foot) and stiffness are applied. When no plan on the grid of N
+   touches down late enough, the finer grids of ``swing_refinements`` (2N
+   by default) are tried in turn, and the finer one is kept until
+   touchdown: replanning shifts the grid in s along the trajectory, and at
+   N = 10 that alone can lose more swing time than a cycle lasts. Should the
+   committed foothold stop working, every candidate is tried again (the
+   swing foot is redirected).
 3. **Touchdown** at the planned step time. On flat ground a step due within
    the cycle lands within it: the controls carry a
    :class:`vhip.control.Touchdown` (time, landing contact, landing CoP;
@@ -38,6 +43,7 @@ thread-safe; :meth:`StepStabilizer.reset` returns it to the initial stance.
 
 from __future__ import annotations
 
+import itertools
 import math
 from collections.abc import Sequence
 from typing import Any
@@ -54,7 +60,8 @@ from ..exceptions import NoSolutionFound, ProblemError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
-from .capturable import codes_for, landing_pairs, setup
+from ..problem.boundedness import MAX_NB_STEPS
+from .capturable import StepSetup, codes_for, landing_pairs, setup
 from .model import OVERLAP_TOLERANCE, check_stance, horizontal_vertices, polygons_overlap
 from .plan import CRITERIA, StepPlan, StepStatus, candidate_contacts, plan_pairs
 from .verdict import FLAT_TOLERANCE
@@ -63,6 +70,10 @@ COP_TOLERANCE = 1e-9
 """Largest distance [m] a planned takeoff CoP may lie outside the stance polygon before it is projected in."""
 TOUCHDOWN_NOW = 1e-9
 """A flat-ground step due within this time [s] lands now (the new stance's controls are returned)."""
+SWING_REFINEMENTS = (2,)
+"""Default multiples of N of the finer grids a swing replan tries when the grid of N falls short
+(2N: its full latest-step search takes about 5x that of N; measured 10-12 ms at 2N = 20 against
+2.3 ms at N = 10, docs/notes/stepping.md)."""
 
 
 class NoStepFound(NoSolutionFound):
@@ -106,6 +117,11 @@ class StepStabilizer(Controller):
             ahead; when it has no solution, step now if a step is possible (the in-place
             stabilizer can lose its plan after a feasible first cycle near its limits, and a
             step may be too late by then).
+        swing_refinements: Multiples of N (increasing integers >= 2; empty: none) of the finer
+            grids a swing replan tries, in turn, when no plan on the current grid touches down
+            late enough; the grid that works is kept until touchdown. The decision to step is
+            always taken on the grid of N, so the controller steps only where the verdict
+            (:func:`vhip.stepping.one_step_capturable` with ``nb_steps``) says it can.
 
     Raises:
         ProblemError: A bad parameter (naming it): candidates that are not
@@ -131,6 +147,7 @@ class StepStabilizer(Controller):
         mass: float | None = None,
         lookahead: bool = True,
         step_duration: float = 0.6,
+        swing_refinements: Sequence[int] = SWING_REFINEMENTS,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
@@ -139,6 +156,12 @@ class StepStabilizer(Controller):
         self.sequence = check.boolean("sequence", sequence)
         self.lookahead = check.boolean("lookahead", lookahead)
         self.step_duration = check.nonnegative("step_duration", step_duration, unit="s")
+        self.swing_refinements = _refinements(swing_refinements, self._data.limits.nb_steps)
+        finer = (self._data.limits.nb_steps * m for m in self.swing_refinements)
+        self._grids: tuple[StepSetup, ...] = (
+            self._data,
+            *(setup(target_height, lambda_min, lambda_max, min_step_time, n, gravity) for n in finer),
+        )
         self.candidates = tuple(candidate_contacts(candidates))
         if not self.candidates:
             raise ProblemError("candidates", [], "needs at least one candidate foothold")
@@ -187,11 +210,17 @@ class StepStabilizer(Controller):
         self._next = 0  # index of the next contact of a sequence
         self._landed = False
         self._warm_omega = 0.0
+        self._level = 0  # index in self._grids of the grid of the swing plans
 
     @property
     def min_step_time(self) -> float:
         """Shortest swing [s]."""
         return self._data.min_step_time
+
+    @property
+    def swing_nb_steps(self) -> int:
+        """Grid size of the current swing's plans (N, or a finer grid of ``swing_refinements``)."""
+        return self._grids[self._level].limits.nb_steps
 
     @property
     def swinging(self) -> bool:
@@ -276,7 +305,7 @@ class StepStabilizer(Controller):
                 [self.target], c, v, max(self._remaining([self.target]), self.step_duration - self.swing_time)
             )
         if plan is None or not plan.found:
-            plan = self._plan([self.target], c, v, self._remaining([self.target]))
+            plan = self._replan(c, v)
         if not plan.found and not self.sequence:
             others = self._footholds()
             plan = self._plan(others, c, v, self._remaining(others))
@@ -290,6 +319,7 @@ class StepStabilizer(Controller):
         self.stance = landing
         self.target = None
         self.swing_time = 0.0
+        self._level = 0
         self.steps += 1
         if self.sequence:
             self._next += 1
@@ -364,8 +394,23 @@ class StepStabilizer(Controller):
             return False
         return True
 
+    def _replan(self, com: Any, comd: Any) -> StepPlan:
+        """The committed step with the swing time left, on the current grid, else on the finer ones.
+
+        The first finer grid with a plan is kept until touchdown (its plans are warm-started from
+        the last cycle's omega_i, like those of the grid of N).
+        """
+        assert self.target is not None
+        warm = self._warm_omega
+        plan = self._plan([self.target], com, comd, self._remaining([self.target]))
+        while not plan.found and self._level + 1 < len(self._grids):
+            self._level += 1
+            self._warm_omega = warm
+            plan = self._plan([self.target], com, comd, self._remaining([self.target]))
+        return plan
+
     def _plan(self, footholds: list[Contact], com: Any, comd: Any, min_step_time: float) -> StepPlan:
-        data = self._data._replace(min_step_time=min_step_time)
+        data = self._grids[self._level]._replace(min_step_time=min_step_time)
         key = (id(self.stance), *map(id, footholds))
         pairs = self._pairs.get(key)
         if pairs is None:  # validated once per (stance, footholds): contacts are immutable
@@ -429,4 +474,22 @@ class StepStabilizer(Controller):
         )
 
 
-__all__ = ["COP_TOLERANCE", "TOUCHDOWN_NOW", "NoStepFound", "StepStabilizer"]
+def _refinements(value: Any, nb_steps: int) -> tuple[int, ...]:
+    """Validated ``swing_refinements``: increasing integers >= 2 with N times each at most MAX_NB_STEPS."""
+    try:
+        items = list(value) if not isinstance(value, (str, bytes)) else None
+    except TypeError:
+        items = None
+    if items is None:
+        raise ProblemError("swing_refinements", value, "must be a sequence of integers (multiples of N)")
+    why = f"N times it is a grid size, at most {MAX_NB_STEPS}"
+    factors = tuple(
+        check.integer(f"swing_refinements[{k}]", m, low=2, high=MAX_NB_STEPS // nb_steps, why=why)
+        for k, m in enumerate(items)
+    )
+    if any(b <= a for a, b in itertools.pairwise(factors)):
+        raise ProblemError("swing_refinements", list(value), "must be increasing")
+    return factors
+
+
+__all__ = ["COP_TOLERANCE", "SWING_REFINEMENTS", "TOUCHDOWN_NOW", "NoStepFound", "StepStabilizer"]

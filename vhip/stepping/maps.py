@@ -2,7 +2,7 @@ r"""Foothold maps: from which footholds of a grid is the current state one-step 
 
 A :class:`FootholdGrid` is a regular grid of landing contacts of one shape
 and orientation on a plane; :func:`foothold_map` runs the compiled batched
-verdict (:func:`vhip.stepping.verdict.batch_codes`) on every foothold at once.
+verdict (:func:`vhip.stepping.capturable.codes_for`, over the cores) on every foothold at once.
 The landing polygons only matter for the overlap with the stance foot,
 tested for the whole grid with the Minkowski difference of the two polygons,
 so no :class:`vhip.Contact` is built per cell. ``vhip.viz.step_plots`` draws
@@ -23,9 +23,8 @@ from .._jit import ensure_compiled
 from ..exceptions import ProblemError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
-from .capturable import setup
+from .capturable import codes_for, setup
 from .model import PAIR_DTYPE, check_stance, horizontal_vertices
-from .verdict import batch_codes
 
 OVERLAP = -100
 """Code of a grid foothold that overlaps the stance foot (not a step)."""
@@ -163,23 +162,8 @@ def foothold_map(
     pairs["height_change"] = (points - stance.position) @ stance.normal / stance.normal[2]
     pairs.setflags(write=False)
     ensure_compiled("stepping")
-    verts = horizontal_vertices(stance)
-    codes = np.empty((1, len(points)), np.int64)
-    latest = np.empty((1, len(points)))
     start = time.perf_counter()
-    batch_codes(
-        c,
-        v,
-        verts,
-        len(verts),
-        pairs,
-        data.limits.record,
-        data.limits.grid,
-        data.min_step_time,
-        full,
-        codes,
-        latest,
-    )
+    codes, latest = codes_for(stance, pairs, c, v, data, full)
     elapsed = time.perf_counter() - start
     codes = codes.reshape(grid.shape)
     codes[overlap.reshape(grid.shape)] = OVERLAP

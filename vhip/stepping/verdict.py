@@ -36,8 +36,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import prange
 
 from .._jit import jit, warmup
+from .._parallel import ParallelKernel, one_core
 from ..model.frame import omega_bounds
 from ..problem.boundedness import boundedness_residual_scaled, packed_grid
 from ..problem.polytope import extreme_points, fill_rows, linear_status
@@ -220,6 +222,63 @@ def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, full
             latest[i, k] = t
 
 
+CODES_CHUNK = 8
+"""Verdicts per work item of :func:`parallel_codes` (items go to the first free thread)."""
+
+
+@jit
+def _codes_range(
+    first, last, coms, comds, verts, nv, pairs, limits, grid, min_step_time, full_search, codes, latest
+):
+    """:func:`batch_codes` on the verdicts ``first`` to ``last - 1`` (states x pairs, row-major)."""
+    n = grid.shape[1] - 1
+    nb_pairs = pairs.shape[0]
+    rows = np.zeros((4, MAX_VERTICES + 2))
+    best = np.empty(n + 1)
+    lim = limits[0]
+    for w in range(first, last):
+        i = w // nb_pairs
+        k = w - i * nb_pairs
+        code, t_latest = one_step_code(
+            coms[i], comds[i], verts, nv, pairs[k], lim, grid, min_step_time, full_search, rows, best
+        )
+        codes[i, k] = code
+        latest[i, k] = t_latest
+
+
+def _codes_over_cores(coms, comds, verts, nv, pairs, limits, grid, min_step_time, full_search, codes, latest):
+    """:func:`batch_codes` over the cores, in items of :data:`CODES_CHUNK` verdicts.
+
+    The items are handed out one at a time to the first free thread (numba's
+    ``parallel_chunksize`` of 1, set by :class:`vhip._parallel.ParallelKernel`), because the
+    slow verdicts (states near the swing-time limit) cluster: on a foothold map, along the
+    edge of the capturable set.
+    """
+    total = coms.shape[0] * pairs.shape[0]
+    for c in prange((total + CODES_CHUNK - 1) // CODES_CHUNK):
+        first = c * CODES_CHUNK
+        last = min(total, first + CODES_CHUNK)
+        _codes_range(
+            first,
+            last,
+            coms,
+            comds,
+            verts,
+            nv,
+            pairs,
+            limits,
+            grid,
+            min_step_time,
+            full_search,
+            codes,
+            latest,
+        )
+
+
+#: :func:`batch_codes` over the cores, one call at a time (:class:`vhip._parallel.ParallelKernel`).
+parallel_codes = ParallelKernel(_codes_over_cores, chunksize=1)
+
+
 @jit
 def fixed_alpha_codes(com, comd, verts, nv, pairs, limits, grid, alphas, codes):
     """Exact zero-step verdicts at fixed switch ratios ``alphas`` (one state, ``pairs[0]``) into ``codes``.
@@ -263,6 +322,9 @@ def _warmup() -> None:
     latest = np.empty((1, 2))
     for step in (0.0, 0.3):
         batch_codes(coms, comds, verts, 4, pairs, record, grid, step, step > 0.0, codes, latest)
+        parallel_codes(coms, comds, verts, 4, pairs, record, grid, step, step > 0.0, codes, latest)
+        with one_core():
+            parallel_codes(coms, comds, verts, 4, pairs, record, grid, step, step > 0.0, codes, latest)
     alphas = np.linspace(0.0, 1.0, 3)
     fixed_alpha_codes(coms[0], comds[0], verts, 4, pairs, record, grid, alphas, np.empty(3, np.int64))
 
@@ -277,4 +339,5 @@ __all__ = [
     "fixed_alpha_codes",
     "hull_omega_range",
     "one_step_code",
+    "parallel_codes",
 ]

@@ -10,18 +10,15 @@ solved as usual.
 
 from __future__ import annotations
 
-import os
-import threading
-import types
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from numba import prange
 from numpy.typing import ArrayLike, NDArray
 
 from ... import _validation as check
-from ..._jit import ensure_compiled, jit, warmup
+from ..._jit import ensure_compiled, warmup
+from ..._parallel import ParallelKernel, one_core
 from ...exceptions import ProblemError
 from ...model.constants import DEFAULT_GRAVITY
 from ...problem.boundedness import MAX_NB_STEPS, packed_grid
@@ -92,44 +89,8 @@ def _solve_rows(
             out_iters[i] = it
 
 
-def _renamed(func: Any, name: str) -> Any:
-    """A copy of ``func`` under another name (numba's disk cache is keyed by the function's name)."""
-    copy = types.FunctionType(func.__code__, func.__globals__, name, func.__defaults__, func.__closure__)
-    copy.__qualname__ = name
-    return copy
-
-
-#: The batch kernel over the cores (numba's threading layer) and on one core (``prange`` = ``range``).
-_solve_many = jit(parallel=True)(_solve_rows)
-_solve_many_serial = jit(_renamed(_solve_rows, "_solve_rows_serial"))
-
-_parallel_lock = threading.Lock()
-_parallel = {"used_in": None, "forked": False}
-
-
-def _after_fork_in_child() -> None:
-    # a child forked after the parent ran a parallel region must not enter one: GNU OpenMP
-    # kills (or hangs) a forked child that does
-    if _parallel["used_in"] is not None:
-        _parallel["forked"] = True
-
-
-if hasattr(os, "register_at_fork"):
-    os.register_at_fork(after_in_child=_after_fork_in_child)
-
-
-def _run_kernel(*args: object) -> None:
-    """Run the batch kernel: in parallel, one call at a time; serially in a forked child.
-
-    Parallel calls are serialised by a lock (each already uses every core, and
-    numba's ``workqueue`` threading layer aborts on concurrent parallel regions).
-    """
-    if _parallel["forked"]:
-        _solve_many_serial(*args)
-        return
-    with _parallel_lock:
-        _parallel["used_in"] = os.getpid()
-        _solve_many(*args)
+#: The batch kernel over the cores, one call at a time (a serial copy in forked children).
+_run_kernel = ParallelKernel(_solve_rows)
 
 
 @dataclass
@@ -317,12 +278,8 @@ def _invalid_rows(data: dict[str, NDArray[np.float64]]) -> dict[int, str]:
 @warmup("batch solver (parallel)")
 def _warmup() -> None:
     solve_capture_problems(0.981, 19.62, 0.8, [0.85, 0.9], 0.1, 2.5, 4.4)
-    forked = _parallel["forked"]
-    _parallel["forked"] = True  # compile the one-core version too (used in forked children)
-    try:
+    with one_core():  # compile the one-core version too (used in forked children)
         solve_capture_problems(0.981, 19.62, 0.8, [0.85, 0.9], 0.1, 2.5, 4.4)
-    finally:
-        _parallel["forked"] = forked
 
 
 __all__ = ["BatchSolution", "solve_capture_problems"]
