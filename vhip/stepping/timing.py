@@ -76,10 +76,13 @@ def switch_time(phi, s, beta: float) -> tuple[float, float]:
 # Latest step: the 1-D search of the minimum-swing-time verdict -------------------------------------
 
 SCAN_POINTS = 24
-"""Samples of omega_i of the latest-step search before its golden-section refinement."""
+"""Samples of omega_i of the latest-step search before its refinement (Brent's method)."""
 
-GOLDEN_ITERATIONS = 32
-"""Golden-section iterations of the latest-step search (bracket shrunk by 0.618^32 ~ 2e-7)."""
+OMEGA_TOLERANCE = 1e-8
+"""Relative tolerance on omega_i of the latest-step search (Brent's method after the scan)."""
+
+BRENT_ITERATIONS = 80
+"""Most evaluations of Brent's method in the latest-step search (it stops at :data:`OMEGA_TOLERANCE`)."""
 
 BETA_ITERATIONS = 24
 r"""Golden-section iterations over :math:`\beta` at each :math:`\omega_i` (step down only)."""
@@ -91,6 +94,7 @@ ROOT_TOLERANCE = 1e-13
 """|h - h_target| [s] accepted by the root of each profile family."""
 
 _INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
+_CGOLD = 1.0 - _INV_PHI
 
 
 @jit
@@ -473,8 +477,89 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best, stop_
 
 
 @jit
+def _omega_value(pattern, u, rows, nv, st, limits, grid, lo, hi, work, cand, pat, ab, stop_at):
+    r"""Latest step at :math:`\omega_i = u` (``pattern`` False), or the step time of the bound
+    pattern ``pat`` / ``ab`` there (True); ``(t, beta)``, the profile in ``cand``, t = -1 when none."""
+    if not pattern:
+        return latest_at_omega(u, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
+    ok, beta, target = _omega_setup(u, rows, nv, st, limits, grid, lo, hi)
+    if not ok:
+        return -1.0, beta
+    n = grid.shape[1] - 1
+    g = limits.gravity
+    t = _pattern_time(
+        lo, hi, pat, ab[0], ab[1], grid[0], grid[1, :n], st[4] / g, st[5] / g, target, beta, cand
+    )
+    return t, beta
+
+
+@jit
+def _brent_omega(
+    pattern, a, b, x, fx, rows, nv, st, limits, grid, lo, hi, work, cand, pat, ab, best, found, stop_at
+):
+    r"""Maximise :func:`_omega_value` over :math:`\omega_i \in [a, b]` from ``x`` (value ``fx``).
+
+    Brent's method (parabolic steps through the three best points, golden-section steps when
+    they do not shrink the bracket), to :data:`OMEGA_TOLERANCE` relative. ``found`` = (t, omega_i,
+    beta) and ``best`` (the profile) are updated whenever a point steps later than ``found[0]``;
+    it stops as soon as one steps at ``stop_at`` or later.
+    """
+    n = grid.shape[1] - 1
+    w, v, fw, fv = x, x, fx, fx
+    d = e = 0.0
+    for _ in range(BRENT_ITERATIONS):
+        if found[0] >= stop_at:
+            return
+        xm = 0.5 * (a + b)
+        tol1 = OMEGA_TOLERANCE * abs(x) + 1e-300
+        tol2 = 2.0 * tol1
+        if abs(x - xm) <= tol2 - 0.5 * (b - a):
+            return
+        golden = True
+        if abs(e) > tol1:
+            r = (x - w) * (fx - fv)
+            q = (x - v) * (fx - fw)
+            p = (x - v) * q - (x - w) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:  # maximising: the parabola's vertex of -f
+                p = -p
+            q = abs(q)
+            e_prev, e = e, d
+            if abs(p) < abs(0.5 * q * e_prev) and q * (a - x) < p < q * (b - x):
+                d = p / q
+                golden = False
+                if (x + d) - a < tol2 or b - (x + d) < tol2:
+                    d = tol1 if xm >= x else -tol1
+        if golden:
+            e = (a - x) if x >= xm else (b - x)
+            d = _CGOLD * e
+        u = x + (d if abs(d) >= tol1 else (tol1 if d >= 0.0 else -tol1))
+        fu, beta = _omega_value(pattern, u, rows, nv, st, limits, grid, lo, hi, work, cand, pat, ab, stop_at)
+        if fu > found[0]:
+            found[0], found[1], found[2] = fu, u, beta
+            for i in range(n + 1):
+                best[i] = cand[i]
+        if fu >= fx:
+            if u >= x:
+                a = x
+            else:
+                b = x
+            v, w, x = w, x, u
+            fv, fw, fx = fw, fx, fu
+        else:
+            if u < x:
+                a = u
+            else:
+                b = u
+            if fu >= fw or w == x:
+                v, w, fv, fw = w, u, fw, fu
+            elif fu >= fv or v == x or v == w:
+                v, fv = u, fu
+
+
+@jit
 def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
-    r"""Latest step time over :math:`\omega_i \in [w_{lo}, w_{hi}]`: scan, then golden section.
+    r"""Latest step time over :math:`\omega_i \in [w_{lo}, w_{hi}]`: scan, then Brent's method.
 
     ``stop_at`` [s]: stop at the first plan that steps at or after this time (a verdict needs
     no more; ``inf``: the full search).
@@ -507,39 +592,13 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
                 return best_t, best_w, best_b
     if k_best < 0 or best_t == math.inf:
         return best_t, best_w, best_b
-    a = ws[max(k_best - 1, 0)]
-    b = ws[min(k_best + 1, SCAN_POINTS - 1)]
-    x1 = b - _INV_PHI * (b - a)
-    x2 = a + _INV_PHI * (b - a)
-    f1, b1 = latest_at_omega(x1, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
-    if f1 > best_t:
-        best_t, best_w, best_b = f1, x1, b1
-        for i in range(n + 1):
-            best[i] = cand[i]
-    f2, b2 = latest_at_omega(x2, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
-    if f2 > best_t:
-        best_t, best_w, best_b = f2, x2, b2
-        for i in range(n + 1):
-            best[i] = cand[i]
-    for _ in range(GOLDEN_ITERATIONS):
-        if best_t >= stop_at:
-            return best_t, best_w, best_b
-        if f1 >= f2:
-            b, x2, f2 = x2, x1, f1
-            x1 = b - _INV_PHI * (b - a)
-            f1, b1 = latest_at_omega(x1, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
-            if f1 > best_t:
-                best_t, best_w, best_b = f1, x1, b1
-                for i in range(n + 1):
-                    best[i] = cand[i]
-        else:
-            a, x1, f1 = x1, x2, f2
-            x2 = a + _INV_PHI * (b - a)
-            f2, b2 = latest_at_omega(x2, rows, nv, st, limits, grid, lo, hi, work, cand, stop_at)
-            if f2 > best_t:
-                best_t, best_w, best_b = f2, x2, b2
-                for i in range(n + 1):
-                    best[i] = cand[i]
+    found = np.array([best_t, best_w, best_b])
+    no_pattern = np.zeros(1, np.int64)
+    _brent_omega(
+        False, ws[max(k_best - 1, 0)], ws[min(k_best + 1, SCAN_POINTS - 1)], best_w, best_t,
+        rows, nv, st, limits, grid, lo, hi, work, cand, no_pattern, no_pattern, best, found, stop_at,
+    )  # fmt: skip
+    best_t, best_w, best_b = found[0], found[1], found[2]
     if st[6] >= 0.0 and best_t < stop_at:
         best_t, best_w, best_b = refine(rows, nv, st, limits, grid, w_lo, w_hi, best_w, best_t, best)
         # and from the other local maxima of the scan (the pattern that wins changes with omega_i)
@@ -570,7 +629,7 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
 # Local refinement: hill climbing over bound patterns ----------------------------------------------
 
 REFINE_ROUNDS = 2
-"""Rounds of (pattern hill climbing, golden section over omega_i with the pattern fixed)."""
+"""Rounds of (pattern hill climbing, Brent's method over omega_i with the pattern fixed)."""
 
 REFINE_MOVES = 40
 """Largest number of accepted moves of one hill climb."""
@@ -731,7 +790,7 @@ def refine(rows, nv, st, limits, grid, w_lo, w_hi, omega, t_best, best):
     r"""Local refinement of a latest step (flat ground or a step up; beta at its lowest).
 
     Rounds of: hill climbing over the bound pattern of the profile at
-    :math:`\omega_i`, then a golden section over :math:`\omega_i` (within a
+    :math:`\omega_i`, then Brent's method over :math:`\omega_i` (within a
     tenth of the range) with that pattern. Returns ``(t, omega_i, beta)``;
     ``best`` is updated only when the time improves.
     """
@@ -743,6 +802,7 @@ def refine(rows, nv, st, limits, grid, w_lo, w_hi, omega, t_best, best):
     hi = np.empty(n + 1)
     phi = np.empty(n + 1)
     cand = np.empty(n + 1)
+    work = np.empty((6, n + 1))
     pat = np.zeros(n, np.int64)
     ab = np.zeros(2, np.int64)
     zg = st[4] / g
@@ -760,44 +820,15 @@ def refine(rows, nv, st, limits, grid, w_lo, w_hi, omega, t_best, best):
             t_best, best_beta = t, beta
             for i in range(n + 1):
                 best[i] = cand[i]
-        a = max(w_lo, omega - span)
-        b = min(w_hi, omega + span)
-        x1 = b - _INV_PHI * (b - a)
-        x2 = a + _INV_PHI * (b - a)
-        f = np.empty(2)
-        for k, x in enumerate((x1, x2)):
-            ok, beta, target = _omega_setup(x, rows, nv, st, limits, grid, lo, hi)
-            f[k] = (
-                _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi) if ok else -1.0
-            )
-        f1, f2 = f[0], f[1]
-        for _ in range(GOLDEN_ITERATIONS):
-            if f1 >= f2:
-                b, x2, f2 = x2, x1, f1
-                x1 = b - _INV_PHI * (b - a)
-                ok, beta, target = _omega_setup(x1, rows, nv, st, limits, grid, lo, hi)
-                f1 = (
-                    _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
-                    if ok
-                    else -1.0
-                )
-            else:
-                a, x1, f1 = x1, x2, f2
-                x2 = a + _INV_PHI * (b - a)
-                ok, beta, target = _omega_setup(x2, rows, nv, st, limits, grid, lo, hi)
-                f2 = (
-                    _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
-                    if ok
-                    else -1.0
-                )
-        x = 0.5 * (a + b)
-        ok, beta, target = _omega_setup(x, rows, nv, st, limits, grid, lo, hi)
-        if ok:
-            t = _pattern_time(lo, hi, pat, ab[0], ab[1], s, delta, zg, zdg, target, beta, phi)
-            if t > t_best:
-                t_best, best_beta, omega = t, beta, x
-                for i in range(n + 1):
-                    best[i] = phi[i]
+        found = np.array([t, omega, beta])
+        _brent_omega(
+            True, max(w_lo, omega - span), min(w_hi, omega + span), omega, t,
+            rows, nv, st, limits, grid, lo, hi, work, phi, pat, ab, cand, found, math.inf,
+        )  # fmt: skip
+        if found[0] > t_best:
+            t_best, omega, best_beta = found[0], found[1], found[2]
+            for i in range(n + 1):
+                best[i] = cand[i]
     return t_best, omega, best_beta
 
 
