@@ -16,6 +16,7 @@ RANKS = {
     "_validation": 0,
     "_optional": 0,
     "_jit": 0,
+    "_parallel": 0,
     "_progress": 0,
     "_deprecated": 0,
     "_version": 0,
@@ -33,11 +34,13 @@ RANKS = {
     "__main__": 11,
     "__init__": 11,
 }
-#: package-level internal modules every layer uses (input checks, optional imports, compilation, progress)
+#: package-level internal modules every layer uses (input checks, optional imports, compilation, kernels over
+#: the cores, progress)
 FOUNDATION = {
     "vhip._validation",
     "vhip._optional",
     "vhip._jit",
+    "vhip._parallel",
     "vhip._progress",
     "vhip._deprecated",
     "vhip._version",
