@@ -84,8 +84,8 @@ OMEGA_TOLERANCE = 1e-8
 BRENT_ITERATIONS = 80
 """Most evaluations of Brent's method in the latest-step search (it stops at :data:`OMEGA_TOLERANCE`)."""
 
-BETA_ITERATIONS = 24
-r"""Golden-section iterations over :math:`\beta` at each :math:`\omega_i` (step down only)."""
+BETA_TOLERANCE = 1e-7
+r"""Relative tolerance on :math:`\beta` of the search at each :math:`\omega_i` (step down; Brent's method)."""
 
 SOFTEN_ITERATIONS = 60
 """Illinois steps at most of the softening of the lowest segments (it stops at :data:`ROOT_TOLERANCE`)."""
@@ -93,8 +93,7 @@ SOFTEN_ITERATIONS = 60
 ROOT_TOLERANCE = 1e-13
 """|h - h_target| [s] accepted by the root of each profile family."""
 
-_INV_PHI = (math.sqrt(5.0) - 1.0) / 2.0
-_CGOLD = 1.0 - _INV_PHI
+_CGOLD = (3.0 - math.sqrt(5.0)) / 2.0  # golden-section step of Brent's method
 
 
 @jit
@@ -406,7 +405,7 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best, stop_
     :math:`\beta` is the smallest the stance rows allow (a later switch, and
     on flat ground or up a step also no stiffer profile), or for a step down
     (:math:`\Delta_h < 0`, where a larger :math:`\beta` allows a softer
-    profile) the best of a golden-section search over the allowed range.
+    profile) the best of Brent's method over the allowed range, and its upper end.
     Returns ``(-1, 0)`` when no profile exists at this :math:`\omega_i`
     (exact: the polytope with :math:`\varphi_N = \omega_i^2` and the range
     of :math:`h` over it, :func:`vhip.problem.polytope.verdict`).
@@ -438,42 +437,89 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best, stop_
         for i in range(n + 1):
             best[i] = work[3, i]
         return t, b_lo
-    # step down: golden section over beta
-    a, b = b_lo, b_hi
-    best_t, best_beta = (
-        _at_beta(b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at),
-        b_lo,
+    # step down: Brent's method over beta from its lowest value, and its highest value
+    best_t = _at_beta(
+        b_lo, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at
     )
+    best_beta = b_lo
     for i in range(n + 1):
         best[i] = work[3, i]
-    if best_t >= stop_at:
-        return best_t, best_beta
-    x1 = b - _INV_PHI * (b - a)
-    x2 = a + _INV_PHI * (b - a)
-    f1, f2 = (
-        _at_beta(x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at),
-        _at_beta(x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at),
-    )
-    for _ in range(BETA_ITERATIONS):
-        if f1 >= f2:
-            b, x2, f2 = x2, x1, f1
-            x1 = b - _INV_PHI * (b - a)
-            f1 = _at_beta(
-                x1, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at
-            )
-        else:
-            a, x1, f1 = x1, x2, f2
-            x2 = a + _INV_PHI * (b - a)
-            f2 = _at_beta(
-                x2, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at
-            )
-    for beta in (x1, x2, b_hi):
-        t = _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at)
-        if t > best_t:
-            best_t, best_beta = t, beta
+    a, b, x, w, v = b_lo, b_hi, b_lo, b_lo, b_lo
+    fx = fw = fv = best_t
+    d = e = 0.0
+    u, done = b_hi, False
+    for k in range(BRENT_ITERATIONS + 1):
+        if best_t >= stop_at:
+            return best_t, best_beta
+        if k < BRENT_ITERATIONS:
+            u, d, e, done = _brent_propose(a, b, x, w, v, fx, fw, fv, d, e, BETA_TOLERANCE)
+        if k == BRENT_ITERATIONS or done:
+            u, done = b_hi, True
+        fu = _at_beta(u, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at)
+        if fu > best_t:
+            best_t, best_beta = fu, u
             for i in range(n + 1):
                 best[i] = work[3, i]
+        if done:
+            break
+        a, b, x, w, v, fx, fw, fv = _brent_accept(u, fu, a, b, x, w, v, fx, fw, fv)
     return best_t, best_beta
+
+
+@jit(inline="always")
+def _brent_propose(a, b, x, w, v, fx, fw, fv, d, e, tolerance):
+    """Next point of Brent's maximisation on [a, b]: ``(u, d, e, done)``.
+
+    ``x`` is the best point so far, ``w`` the second best, ``v`` the previous ``w``; ``d`` and ``e``
+    the last two steps. A parabolic step through the three points when it falls inside the
+    bracket and shrinks faster than half the step before last, else a golden-section step into
+    the larger side; ``done`` when the bracket is within ``tolerance`` (relative) of ``x``.
+    """
+    xm = 0.5 * (a + b)
+    tol1 = tolerance * abs(x) + 1e-300
+    tol2 = 2.0 * tol1
+    if abs(x - xm) <= tol2 - 0.5 * (b - a):
+        return x, d, e, True
+    golden = True
+    if abs(e) > tol1:
+        r = (x - w) * (fx - fv)
+        q = (x - v) * (fx - fw)
+        p = (x - v) * q - (x - w) * r
+        q = 2.0 * (q - r)
+        if q > 0.0:  # maximising: the vertex of the parabola through the points of -f
+            p = -p
+        q = abs(q)
+        e_prev, e = e, d
+        if abs(p) < abs(0.5 * q * e_prev) and q * (a - x) < p < q * (b - x):
+            d = p / q
+            golden = False
+            if (x + d) - a < tol2 or b - (x + d) < tol2:
+                d = tol1 if xm >= x else -tol1
+    if golden:
+        e = (a - x) if x >= xm else (b - x)
+        d = _CGOLD * e
+    u = x + (d if abs(d) >= tol1 else (tol1 if d >= 0.0 else -tol1))
+    return u, d, e, False
+
+
+@jit(inline="always")
+def _brent_accept(u, fu, a, b, x, w, v, fx, fw, fv):
+    """Brent's bookkeeping after evaluating ``fu`` at ``u``: the new ``(a, b, x, w, v, fx, fw, fv)``."""
+    if fu >= fx:
+        if u >= x:
+            a = x
+        else:
+            b = x
+        return a, b, u, x, w, fu, fx, fw
+    if u < x:
+        a = u
+    else:
+        b = u
+    if fu >= fw or w == x:
+        return a, b, x, u, w, fx, fu, fw
+    if fu >= fv or v == x or v == w:
+        return a, b, x, w, u, fx, fw, fu
+    return a, b, x, w, v, fx, fw, fv
 
 
 @jit
@@ -499,10 +545,10 @@ def _brent_omega(
 ):
     r"""Maximise :func:`_omega_value` over :math:`\omega_i \in [a, b]` from ``x`` (value ``fx``).
 
-    Brent's method (parabolic steps through the three best points, golden-section steps when
-    they do not shrink the bracket), to :data:`OMEGA_TOLERANCE` relative. ``found`` = (t, omega_i,
-    beta) and ``best`` (the profile) are updated whenever a point steps later than ``found[0]``;
-    it stops as soon as one steps at ``stop_at`` or later.
+    Brent's method (:func:`_brent_propose`) to :data:`OMEGA_TOLERANCE` relative, at most
+    :data:`BRENT_ITERATIONS` evaluations. ``found`` = (t, omega_i, beta) and ``best`` (the
+    profile) are updated whenever a point steps later than ``found[0]``; it stops as soon as one
+    steps at ``stop_at`` or later.
     """
     n = grid.shape[1] - 1
     w, v, fw, fv = x, x, fx, fx
@@ -510,51 +556,15 @@ def _brent_omega(
     for _ in range(BRENT_ITERATIONS):
         if found[0] >= stop_at:
             return
-        xm = 0.5 * (a + b)
-        tol1 = OMEGA_TOLERANCE * abs(x) + 1e-300
-        tol2 = 2.0 * tol1
-        if abs(x - xm) <= tol2 - 0.5 * (b - a):
+        u, d, e, done = _brent_propose(a, b, x, w, v, fx, fw, fv, d, e, OMEGA_TOLERANCE)
+        if done:
             return
-        golden = True
-        if abs(e) > tol1:
-            r = (x - w) * (fx - fv)
-            q = (x - v) * (fx - fw)
-            p = (x - v) * q - (x - w) * r
-            q = 2.0 * (q - r)
-            if q > 0.0:  # maximising: the parabola's vertex of -f
-                p = -p
-            q = abs(q)
-            e_prev, e = e, d
-            if abs(p) < abs(0.5 * q * e_prev) and q * (a - x) < p < q * (b - x):
-                d = p / q
-                golden = False
-                if (x + d) - a < tol2 or b - (x + d) < tol2:
-                    d = tol1 if xm >= x else -tol1
-        if golden:
-            e = (a - x) if x >= xm else (b - x)
-            d = _CGOLD * e
-        u = x + (d if abs(d) >= tol1 else (tol1 if d >= 0.0 else -tol1))
         fu, beta = _omega_value(pattern, u, rows, nv, st, limits, grid, lo, hi, work, cand, pat, ab, stop_at)
         if fu > found[0]:
             found[0], found[1], found[2] = fu, u, beta
             for i in range(n + 1):
                 best[i] = cand[i]
-        if fu >= fx:
-            if u >= x:
-                a = x
-            else:
-                b = x
-            v, w, x = w, x, u
-            fv, fw, fx = fw, fx, fu
-        else:
-            if u < x:
-                a = u
-            else:
-                b = u
-            if fu >= fw or w == x:
-                v, w, fv, fw = w, u, fw, fu
-            elif fu >= fv or v == x or v == w:
-                v, fv = u, fu
+        a, b, x, w, v, fx, fw, fv = _brent_accept(u, fu, a, b, x, w, v, fx, fw, fv)
 
 
 @jit
