@@ -647,6 +647,10 @@ REFINE_MOVES = 40
 EXTRA_STARTS = 3
 """Further local maxima of the omega_i scan refined besides the best one."""
 
+WARM_INWARD = (0.05, 0.15, 0.3)
+"""Shares of the way to the middle of the omega_i range tried by a warm start with no profile at its
+omega_i (the previous cycle's, often at an end of the range that has moved)."""
+
 
 @jit
 def _pattern_time(lo, hi, pat, a, b, s, delta, zg, zdg, target, beta, phi):
@@ -854,11 +858,19 @@ def latest_step_from(rows, nv, st, limits, grid, w_lo, w_hi, omega0, best):
     lo = np.empty(n + 1)
     hi = np.empty(n + 1)
     work = np.empty((6, n + 1))
-    omega0 = min(max(omega0, w_lo), w_hi)
-    t0, beta0 = latest_at_omega(omega0, rows, nv, st, limits, grid, lo, hi, work, best, math.inf)
+    start = min(max(omega0, w_lo), w_hi)
+    t0, beta0 = latest_at_omega(start, rows, nv, st, limits, grid, lo, hi, work, best, math.inf)
+    # the range of omega_i moves between cycles: at (or beyond) one of its ends no profile may
+    # exist, so step towards its middle before giving up
+    center = 0.5 * (w_lo + w_hi)
+    for share in WARM_INWARD:
+        if t0 >= 0.0:
+            break
+        start = min(max(omega0, w_lo), w_hi) + share * (center - min(max(omega0, w_lo), w_hi))
+        t0, beta0 = latest_at_omega(start, rows, nv, st, limits, grid, lo, hi, work, best, math.inf)
     if t0 < 0.0 or st[6] < 0.0:
-        return t0, omega0, beta0
-    return refine(rows, nv, st, limits, grid, w_lo, w_hi, omega0, t0, best)
+        return t0, start, beta0
+    return refine(rows, nv, st, limits, grid, w_lo, w_hi, start, t0, best)
 
 
 @warmup("step time (Appendix B)")
