@@ -118,3 +118,33 @@ def test_batch_from_threads_under_the_workqueue_layer(tmp_path):
 def test_foothold_maps_from_threads_under_the_workqueue_layer(tmp_path):
     proc = _run(MAP_THREADS, tmp_path, NUMBA_THREADING_LAYER="workqueue")
     assert proc.returncode == 0 and proc.stdout.strip() == "same", proc.stdout + proc.stderr
+
+
+def test_one_step_verdicts_and_plans_from_threads():
+    """one_step_capturable and plan_step shared by four threads give the serial answers."""
+    import threading
+
+    import numpy as np
+
+    import vhip
+    from vhip.stepping import one_step_capturable, plan_step
+
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.45, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    kw = dict(min_step_time=0.3, target_height=0.8, lambda_min=0.981, lambda_max=19.62)
+    speeds = np.linspace(0.6, 1.2, 7)
+
+    def answers():
+        verdicts = [one_step_capturable(stance, target, [0, 0, 0.8], [v, 0, 0], **kw) for v in speeds]
+        plans = [plan_step(stance, [target], [0, 0, 0.8], [v, 0, 0], **kw) for v in speeds]
+        return verdicts, [(p.status, p.step_time, p.lambda_i) for p in plans]
+
+    serial = answers()
+    assert any(serial[0]) and not all(serial[0])
+    out = []
+    threads = [threading.Thread(target=lambda: out.append(answers())) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(out) == 4 and all(o == serial for o in out)

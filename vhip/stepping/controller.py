@@ -72,8 +72,8 @@ TOUCHDOWN_NOW = 1e-9
 """A flat-ground step due within this time [s] lands now (the new stance's controls are returned)."""
 SWING_REFINEMENTS = (2,)
 """Default multiples of N of the finer grids a swing replan tries when the grid of N falls short
-(2N: its full latest-step search takes about 5x that of N; measured 10-12 ms at 2N = 20 against
-2.3 ms at N = 10, docs/notes/stepping.md)."""
+(2N: a binding plan takes about 4x that of N, measured 5.7-7.6 ms at 2N = 20 against 1.5-1.9 ms at
+N = 10, docs/notes/stepping.md)."""
 
 
 class NoStepFound(NoSolutionFound):

@@ -48,9 +48,9 @@ def main() -> None:
         f"first plan: step at {controller.last_plan.step_time:.4f} s, lambda_i {controls.lambda_i:.3f} s^-2"
     )
     best = (-np.inf, 0.0, 0.0)
-    half = stance.half_sizes[0]
+    toe_heel = stance.world_vertices[:, 0]
     for lam in np.linspace(LIMITS["lambda_min"], LIMITS["lambda_max"], args.stiffnesses):
-        for x in np.linspace(stance.position[0] - half, stance.position[0] + half, args.cops):
+        for x in np.linspace(toe_heel.min(), toe_heel.max(), args.cops):
             c1, v1 = integrate_unchecked(com, comd, np.array([x, 0.0, 0.0]), lam, DT, G)
             t = latest(stance, target, c1, v1, left, 10)
             if t > best[0]:
