@@ -48,49 +48,33 @@ THREADS = textwrap.dedent(
     import threading
     import numpy as np
     import vhip
-
-    args = (0.981, 19.62, 0.8, np.linspace(0.6, 1.0, 3000), 0.0, 2.0, 4.0)
-    serial = vhip.solve_capture_problems(*args).phi.tobytes()
-    out = []
-
-    def work():
-        for _ in range(4):
-            out.append(vhip.solve_capture_problems(*args).phi.tobytes() == serial)
-
-    threads = [threading.Thread(target=work) for _ in range(4)]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    print("same" if len(out) == 16 and all(out) else f"differ {out}")
-    """
-)
-
-
-MAP_THREADS = textwrap.dedent(
-    """
-    import threading
-    import numpy as np
-    import vhip
     from vhip.stepping import FootholdGrid, foothold_map
 
+    args = (0.981, 19.62, 0.8, np.linspace(0.6, 1.0, 3000), 0.0, 2.0, 4.0)
     stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
     grid = FootholdGrid(x=np.linspace(0.2, 0.6, 9), y=np.linspace(-0.2, 0.2, 5))
     kw = dict(min_step_time=0.3, target_height=0.8, lambda_min=0.981, lambda_max=19.62, full_search=False)
-    serial = foothold_map(stance, grid, [0, 0, 0.8], [0.8, 0, 0], **kw).codes.tobytes()
+
+    def batch():
+        return vhip.solve_capture_problems(*args).phi.tobytes()
+
+    def footholds():
+        return foothold_map(stance, grid, [0, 0, 0.8], [0.8, 0, 0], **kw).codes.tobytes()
+
+    serial = {job: job() for job in (batch, footholds)}
     out = []
 
     def work():
         for _ in range(3):
-            fmap = foothold_map(stance, grid, [0, 0, 0.8], [0.8, 0, 0], **kw)
-            out.append(fmap.codes.tobytes() == serial)
+            for job in (batch, footholds):
+                out.append(job() == serial[job])
 
     threads = [threading.Thread(target=work) for _ in range(4)]
     for t in threads:
         t.start()
     for t in threads:
         t.join()
-    print("same" if len(out) == 12 and all(out) else f"differ {out}")
+    print("same" if len(out) == 24 and all(out) else f"differ {out}")
     """
 )
 
@@ -110,13 +94,9 @@ def test_forked_children_solve_after_the_parent_did(tmp_path):
     assert "GNU OpenMP" not in proc.stderr
 
 
-def test_batch_from_threads_under_the_workqueue_layer(tmp_path):
+def test_batches_from_threads_under_the_workqueue_layer(tmp_path):
+    """The batch solver and foothold maps (both over the cores) from four threads: the serial results."""
     proc = _run(THREADS, tmp_path, NUMBA_THREADING_LAYER="workqueue")
-    assert proc.returncode == 0 and proc.stdout.strip() == "same", proc.stdout + proc.stderr
-
-
-def test_foothold_maps_from_threads_under_the_workqueue_layer(tmp_path):
-    proc = _run(MAP_THREADS, tmp_path, NUMBA_THREADING_LAYER="workqueue")
     assert proc.returncode == 0 and proc.stdout.strip() == "same", proc.stdout + proc.stderr
 
 

@@ -206,22 +206,6 @@ def one_step_code(com, comd, verts, nv, pair, limits, grid, min_step_time, full_
     return SWING_TIME_TOO_LONG, t_latest
 
 
-@jit
-def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, full_search, codes, latest):
-    """:func:`one_step_code` over states (M x 3) x pairs (K): ``codes`` and ``latest`` are M x K outputs."""
-    n = grid.shape[1] - 1
-    rows = np.zeros((4, MAX_VERTICES + 2))
-    best = np.empty(n + 1)
-    lim = limits[0]
-    for i in range(coms.shape[0]):
-        for k in range(pairs.shape[0]):
-            code, t = one_step_code(
-                coms[i], comds[i], verts, nv, pairs[k], lim, grid, min_step_time, full_search, rows, best
-            )
-            codes[i, k] = code
-            latest[i, k] = t
-
-
 CODES_CHUNK = 8
 """Verdicts per work item of :func:`parallel_codes` (items go to the first free thread)."""
 
@@ -244,6 +228,15 @@ def _codes_range(
         )
         codes[i, k] = code
         latest[i, k] = t_latest
+
+
+@jit
+def batch_codes(coms, comds, verts, nv, pairs, limits, grid, min_step_time, full_search, codes, latest):
+    """:func:`one_step_code` over states (M x 3) x pairs (K): ``codes`` and ``latest`` are M x K outputs."""
+    _codes_range(
+        0, coms.shape[0] * pairs.shape[0], coms, comds, verts, nv, pairs, limits, grid, min_step_time,
+        full_search, codes, latest,
+    )  # fmt: skip
 
 
 def _codes_over_cores(coms, comds, verts, nv, pairs, limits, grid, min_step_time, full_search, codes, latest):
