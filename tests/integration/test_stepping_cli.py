@@ -36,6 +36,8 @@ def test_step_too_fast_exits_1(capsys):
         ["step", "--plot", "run.txt"],
         ["step", "--min-step-time", "-1"],
         ["step", "--scenario", "C"],
+        ["step", "--swing-refinements", "1"],
+        ["step", "--swing-refinements", "3", "2"],
     ],
 )
 def test_bad_options_exit_2(argv, capsys):
@@ -45,6 +47,15 @@ def test_bad_options_exit_2(argv, capsys):
     assert exc.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") <= 3 and "error" in err
+
+
+def test_swing_refinements_reach_the_first_cycle_limit(capsys):
+    """B, d = 0.60, T = 0.2 s at its first-cycle limit 1.46 m/s: at rest with the 2N grid, not without it."""
+    argv = ["step", "--distance", "0.6", "--min-step-time", "0.2", "--speed", "1.46"]
+    assert main(argv) == 0
+    assert "came to rest       yes" in capsys.readouterr().out
+    assert main([*argv, "--swing-refinements"]) == 1
+    assert "came to rest       no" in capsys.readouterr().out
 
 
 def test_grid_of_candidates(capsys):

@@ -258,6 +258,14 @@ def test_step_stabilizer_rejects_bad_swing_refinements(value, field):
                             swing_refinements=value)  # fmt: skip
 
 
+def test_step_stabilizer_default_swing_refinements_fit_the_grid_limit():
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.45, 0.1, 0], half_sizes=(0.12, 0.06))
+    kw = dict(target_height=0.8, lambda_min=0.981, lambda_max=19.62)
+    assert vhip.StepStabilizer(stance, [target], **kw).swing_refinements == (2,)
+    assert vhip.StepStabilizer(stance, [target], nb_steps=600, **kw).swing_refinements == ()  # 1200 > 1000
+
+
 def test_a_state_the_controller_cannot_act_on_is_a_recorded_failure():
     """Sweeps (vhip compare) count such states as not recovered: simulate records, it does not raise."""
     contact = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))

@@ -58,6 +58,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--criterion", choices=("cost", "latest", "nearest"), default="cost", help="foothold choice"
     )
     ctl.add_argument("--nb-steps", type=count(2, 1000), default=10, help="grid size N")
+    ctl.add_argument(
+        "--swing-refinements",
+        type=count(2, 500),
+        nargs="*",
+        default=None,
+        metavar="M",
+        help="multiples of N of the finer grids a swing replan tries when none on the grid of N lands late "
+        "enough (default: StepStabilizer's, 2; the option alone: none)",
+    )
     ctl.add_argument("--dt", type=number(0.0, strict=True), default=0.03, help="control period [s]")
     ctl.add_argument(
         "--duration",
@@ -165,7 +174,7 @@ def run(args: argparse.Namespace) -> int:
     limits = _limits()
     controller = StepStabilizer(
         stance, candidates, min_step_time=args.min_step_time, dt=args.dt, nb_steps=args.nb_steps,
-        criterion=args.criterion, sequence=walk, **limits,
+        criterion=args.criterion, sequence=walk, swing_refinements=args.swing_refinements, **limits,
     )  # fmt: skip
     if not walk:
         codes, _ = one_step_codes(

@@ -119,7 +119,9 @@ class StepStabilizer(Controller):
             step may be too late by then).
         swing_refinements: Multiples of N (increasing integers >= 2; empty: none) of the finer
             grids a swing replan tries, in turn, when no plan on the current grid touches down
-            late enough; the grid that works is kept until touchdown. The decision to step is
+            late enough; the grid that works is kept until touchdown. Default (None):
+            :data:`SWING_REFINEMENTS`, those of them with N times it at most
+            :data:`~vhip.problem.boundedness.MAX_NB_STEPS`. The decision to step is
             always taken on the grid of N, so the controller steps only where the verdict
             (:func:`vhip.stepping.one_step_capturable` with ``nb_steps``) says it can.
 
@@ -147,7 +149,7 @@ class StepStabilizer(Controller):
         mass: float | None = None,
         lookahead: bool = True,
         step_duration: float = 0.6,
-        swing_refinements: Sequence[int] = SWING_REFINEMENTS,
+        swing_refinements: Sequence[int] | None = None,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
@@ -476,6 +478,8 @@ class StepStabilizer(Controller):
 
 def _refinements(value: Any, nb_steps: int) -> tuple[int, ...]:
     """Validated ``swing_refinements``: increasing integers >= 2 with N times each at most MAX_NB_STEPS."""
+    if value is None:
+        return tuple(m for m in SWING_REFINEMENTS if nb_steps * m <= MAX_NB_STEPS)
     try:
         items = list(value) if not isinstance(value, (str, bytes)) else None
     except TypeError:
