@@ -858,15 +858,15 @@ def latest_step_from(rows, nv, st, limits, grid, w_lo, w_hi, omega0, best):
     lo = np.empty(n + 1)
     hi = np.empty(n + 1)
     work = np.empty((6, n + 1))
-    start = min(max(omega0, w_lo), w_hi)
+    clipped = min(max(omega0, w_lo), w_hi)
+    start = clipped
     t0, beta0 = latest_at_omega(start, rows, nv, st, limits, grid, lo, hi, work, best, math.inf)
     # the range of omega_i moves between cycles: at (or beyond) one of its ends no profile may
     # exist, so step towards its middle before giving up
-    center = 0.5 * (w_lo + w_hi)
     for share in WARM_INWARD:
         if t0 >= 0.0:
             break
-        start = min(max(omega0, w_lo), w_hi) + share * (center - min(max(omega0, w_lo), w_hi))
+        start = clipped + share * (0.5 * (w_lo + w_hi) - clipped)
         t0, beta0 = latest_at_omega(start, rows, nv, st, limits, grid, lo, hi, work, best, math.inf)
     if t0 < 0.0 or st[6] < 0.0:
         return t0, start, beta0
