@@ -117,10 +117,11 @@ def test_one_step_verdicts_and_plans_from_threads():
     def answers():
         verdicts = [one_step_capturable(stance, target, [0, 0, 0.8], [v, 0, 0], **kw) for v in speeds]
         plans = [plan_step(stance, [target], [0, 0, 0.8], [v, 0, 0], **kw) for v in speeds]
-        return verdicts, [(p.status, p.step_time, p.lambda_i) for p in plans]
+        return verdicts, [(p.status, p.step_time if p.found else None, p.lambda_i) for p in plans]
 
     serial = answers()
     assert any(serial[0]) and not all(serial[0])
+    assert any(step is not None for _, step, _ in serial[1]) and any(step is None for _, step, _ in serial[1])
     out = []
     threads = [threading.Thread(target=lambda: out.append(answers())) for _ in range(4)]
     for t in threads:

@@ -266,7 +266,6 @@ def swing_verdict_times(
     Each state is timed on its own (the batch repeats it, so no Python overhead), because these verdicts
     range from microseconds (decided by the bound, or a plan found at once) to milliseconds (near the limit).
     """
-
     from .._jit import ensure_compiled
     from ..stepping.capturable import landing_pairs, setup
     from ..stepping.model import horizontal_vertices

@@ -161,7 +161,7 @@ def foothold_map(
     # Eq. (7) for every landing point at once (vhip.model.frame.height_above_surface, vectorised)
     pairs["height_change"] = (points - stance.position) @ stance.normal / stance.normal[2]
     pairs.setflags(write=False)
-    ensure_compiled("stepping")
+    ensure_compiled("stepping")  # before the clock: a first call may compile
     start = time.perf_counter()
     codes, latest = codes_for(stance, pairs, c, v, data, full)
     elapsed = time.perf_counter() - start

@@ -315,9 +315,10 @@ def _warmup() -> None:
     latest = np.empty((1, 2))
     for step in (0.0, 0.3):
         batch_codes(coms, comds, verts, 4, pairs, record, grid, step, step > 0.0, codes, latest)
-        parallel_codes(coms, comds, verts, 4, pairs, record, grid, step, step > 0.0, codes, latest)
-        with one_core():
-            parallel_codes(coms, comds, verts, 4, pairs, record, grid, step, step > 0.0, codes, latest)
+    # batches over the cores run with a swing-time limit only (capturable.codes_for); both copies
+    parallel_codes(coms, comds, verts, 4, pairs, record, grid, 0.3, False, codes, latest)
+    with one_core():
+        parallel_codes(coms, comds, verts, 4, pairs, record, grid, 0.3, False, codes, latest)
     alphas = np.linspace(0.0, 1.0, 3)
     fixed_alpha_codes(coms[0], comds[0], verts, 4, pairs, record, grid, alphas, np.empty(3, np.int64))
 
