@@ -85,15 +85,21 @@ def test_finer_swing_grid_reaches_the_first_cycle_limit(name, distance, step_tim
 
         controller.compute = traced
         result = vhip.simulate(controller, com, [speed, 0, 0], dt=study.DT, duration=6.0, stop_at_rest=True)
-        return result, grids
+        return result, grids, controller
 
-    refined, grids = run((2,), first_cycle)
+    refined, grids, controller = run((2,), first_cycle)
     assert study.came_to_rest(refined) and grids == {10, 20}
     assert touchdown_time(refined) >= step_time - 1e-9
     check_controls(refined)
-    coarse, grids = run((), first_cycle)
+    # the cycle that moved to 2N planned twice: one entry per cycle, the sum of its plans
+    cycles, plans = controller.cycle_plan_times, controller.plan_times
+    assert 0 < len(cycles) < len(plans)
+    assert sum(cycles) == pytest.approx(sum(plans), rel=1e-12)
+    coarse, grids, controller = run((), first_cycle)
     assert not study.came_to_rest(coarse) and grids == {10}
-    too_fast, _ = run((2,), round(first_cycle + 0.01, 2))  # the step is decided on the grid of N
+    # the failing cycle tried the committed foothold, then the other footholds
+    assert len(controller.cycle_plan_times) == len(controller.plan_times) - 1
+    too_fast, _, _ = run((2,), round(first_cycle + 0.01, 2))  # the step is decided on the grid of N
     assert not study.came_to_rest(too_fast)
 
 
@@ -168,3 +174,7 @@ def test_walk_the_capture_walkgen_staircases(name):
         <= KW["lambda_max"] * (1 + 1e-12)
     )
     check_controls(row["result"])
+    # a touchdown at a cycle's start plans the next step within the same cycle: counted once
+    cycles, plans = row["controller"].cycle_plan_times, row["controller"].plan_times
+    assert 0 < len(cycles) <= len(plans)
+    assert sum(cycles) == pytest.approx(sum(plans), rel=1e-12)

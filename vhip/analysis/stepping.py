@@ -229,9 +229,10 @@ def walk_staircase(
 
     Keys: ``staircase``, ``contacts``, ``min_step_time`` [s], ``success`` (every
     contact reached and at rest on the last), ``steps``, ``plan_median_us`` and
-    ``plan_p99_us`` (planning time per cycle, all candidates), ``cop_margin``
+    ``plan_p99_us`` (planning time per control cycle that planned, all its plans:
+    :attr:`~vhip.stepping.StepStabilizer.cycle_plan_times`), ``cop_margin``
     [m] (smallest distance of the CoP to the edges of the foot in contact),
-    ``lambda_min`` / ``lambda_max`` [s^-2] applied, ``failure``, ``result``.
+    ``lambda_min`` / ``lambda_max`` [s^-2] applied, ``failure``, ``result``, ``controller``.
     """
     stairs = staircases.contacts(name)
     controller = StepStabilizer(
@@ -240,7 +241,7 @@ def walk_staircase(
     com, comd = staircases.start_state(stairs)
     duration = duration if duration is not None else 2.0 * len(stairs) + 5.0
     result = simulate(controller, com, comd, dt=dt, duration=duration)  # starts at rest: no stop_at_rest
-    times = np.array(controller.plan_times) * 1e6
+    times = np.array(controller.cycle_plan_times) * 1e6
     lam = result.lambda_range
     return {
         "staircase": name,
@@ -255,6 +256,7 @@ def walk_staircase(
         "lambda_max": lam[1] if lam else None,
         "failure": result.failure,
         "result": result,
+        "controller": controller,
     }
 
 
@@ -422,7 +424,7 @@ def main(argv: list[str] | None = None) -> None:  # pragma: no cover - a study, 
     for name in staircases.NAMES:
         for T in (0.0, 0.3):
             row = walk_staircase(name, T)
-            print({k: v for k, v in row.items() if k != "result"})
+            print({k: v for k, v in row.items() if k not in ("result", "controller")})
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -218,11 +218,11 @@ def run(args: argparse.Namespace) -> int:
     margin = m["cop_margin"]
     if margin is not None:
         lines.append(f"  CoP margin         {max(margin, 0.0) * 1e3:.2f} mm (on the foot in contact)")
-    if controller.plan_times:
-        times = np.array(controller.plan_times) * 1e6
+    if controller.cycle_plan_times:
+        times = np.array(controller.cycle_plan_times) * 1e6
         lines.append(
-            f"  plan time          median {np.median(times):.0f} us, p99 {np.percentile(times, 99):.0f} us "
-            f"({len(times)} plans)"
+            f"  plan time / cycle  median {np.median(times):.0f} us, p99 {np.percentile(times, 99):.0f} us, "
+            f"max {times.max():.0f} us ({len(times)} cycles, {len(controller.plan_times)} plans)"
         )
     print("\n".join(lines))
     if args.json:

@@ -209,6 +209,7 @@ class StepStabilizer(Controller):
         self.steps = 0
         self.last_plan: StepPlan | None = None
         self.plan_times: list[float] = []  # wall time [s] of every step plan (all candidates)
+        self.cycle_plan_times: list[float] = []  # [s] per control cycle that planned: its plans together
         self._next = 0  # index of the next contact of a sequence
         self._landed = False
         self._warm_omega = 0.0
@@ -257,10 +258,22 @@ class StepStabilizer(Controller):
     def compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         """Controls for the measured CoM position [m] and velocity [m/s] (world frame).
 
+        The wall time of each step plan is appended to :attr:`plan_times`; a cycle may plan
+        more than once (a walk's step duration first, a finer swing grid, the other footholds),
+        and :attr:`cycle_plan_times` gets the sum over the cycle, the time a control loop budgets.
+
         Raises:
             StateError: A state that is not two finite 3-vectors, or a CoM below the surface.
             NoStepFound: Neither balance in place nor a step can bring the CoM to rest.
         """
+        first = len(self.plan_times)
+        try:
+            return self._compute(com, comd)
+        finally:
+            if len(self.plan_times) > first:
+                self.cycle_plan_times.append(sum(self.plan_times[first:]))
+
+    def _compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         c = check.vector3("com", com)
         v = check.vector3("comd", comd)
         if self.target is None:
@@ -331,7 +344,7 @@ class StepStabilizer(Controller):
         self._switch_support(landing)
         self._landed = True  # at most one touchdown per cycle
         try:
-            return self.compute(com, comd)
+            return self._compute(com, comd)
         finally:
             self._landed = False
 

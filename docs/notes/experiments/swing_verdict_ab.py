@@ -63,11 +63,12 @@ def closed_loop_times() -> None:
             stance, target, com = scenario("B", 0.45)
             controller = StepStabilizer(stance, [target], min_step_time=0.3, dt=DT, **LIMITS)
             simulate(controller, com, [speed, 0.0, 0.0], dt=DT, duration=6.0, stop_at_rest=True)
-            times = np.array(controller.plan_times) * 1e6
+            # per cycle (older checkouts: per plan, the same here but for cycles on a finer swing grid)
+            times = np.array(getattr(controller, "cycle_plan_times", controller.plan_times)) * 1e6
             medians.append(np.median(times))
             largest.append(times.max())
         median, most = np.median(medians), np.median(largest)
-        print(f"{speed} m/s: {len(times)} plans, median {median:.0f} us, max {most:.0f} us")
+        print(f"{speed} m/s: {len(times)} cycles, median {median:.0f} us, max {most:.0f} us")
 
 
 def main() -> None:
