@@ -71,3 +71,14 @@ def test_staircase_is_walked_with_the_default_duration_and_refuses_scene_options
     assert "steps taken        11" in out and "came to rest       yes" in out
     assert main(["step", "--staircase", "regular", "--distance", "0.3"]) == 2
     assert "--distance" in capsys.readouterr().err
+
+
+def test_swing_refinements_help_states_the_controllers_default(capsys):
+    """The CLI names the default in words (it imports the stepping package lazily): keep them equal."""
+    from vhip.stepping.controller import SWING_REFINEMENTS
+
+    with pytest.raises(SystemExit):
+        main(["step", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    stated = ", ".join(str(m) for m in SWING_REFINEMENTS)
+    assert f"(default: StepStabilizer's, {stated};" in text
