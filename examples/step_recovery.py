@@ -17,6 +17,8 @@ import argparse
 
 import vhip
 from vhip.viz.step_plots import save_step_figure, touchdowns
+from vhip.viz.style import FIGURE_FORMATS
+from vhip.viz.video import check_output
 
 G = 9.81
 
@@ -27,6 +29,7 @@ def main(argv: list[str] | None = None) -> str:
     parser.add_argument("--output", "-o", default="step_recovery.png", help="figure file (.png, .pdf, .svg)")
     parser.add_argument("--speed", type=float, default=0.9, help="initial forward CoM speed [m/s]")
     args = parser.parse_args(argv)
+    check_output(args.output, FIGURE_FORMATS, "--output")  # before the run
     stance = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
     foothold = vhip.Contact([0.45, 0.0, 0.0], half_sizes=(0.12, 0.06))
     controller = vhip.StepStabilizer(
@@ -34,13 +37,18 @@ def main(argv: list[str] | None = None) -> str:
     )
     result = vhip.simulate(controller, [0.0, 0.0, 0.8], [args.speed, 0.0, 0.0], dt=0.03, duration=4.0)
     path = save_step_figure(result, args.output)
-    landed = ", ".join(f"{t:.2f} s" for t in touchdowns(result)) or "never"
+    landed = ", ".join(f"{t:.2f} s" for t in touchdowns(result))
     rest = result.metrics["time_to_rest"]
     print(
-        f"saved {path}: touchdown at {landed}, " + (f"at rest after {rest:.2f} s" if rest else "not at rest")
+        f"saved {path}: "
+        + (f"touchdown at {landed}, " if landed else "no step, ")
+        + (f"at rest after {rest:.2f} s" if rest else "not at rest")
     )
     return path
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except vhip.VHIPError as exc:  # bad input: one line, as the CLI says it
+        raise SystemExit(f"step_recovery.py: error: {exc}") from None

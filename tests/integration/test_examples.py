@@ -44,10 +44,16 @@ def test_figure_examples_write_to_the_current_folder_or_the_given_path(tmp_path)
 def test_step_example_steps_once_when_in_place_is_not_enough(tmp_path):
     pytest.importorskip("matplotlib")
     out = _run("step_recovery.py", cwd=tmp_path)
-    assert "touchdown at 0.30 s" in out and "at rest after" in out
+    assert "touchdown at 0.30 s, at rest after 2.82 s" in out  # the README's numbers
     assert (tmp_path / "step_recovery.png").stat().st_size > 10_000
     out = _run("step_recovery.py", "--speed", "0.4", "--output", str(tmp_path / "slow.svg"), cwd=tmp_path)
-    assert "touchdown at never" in out and "at rest after" in out  # stopped in place
+    assert "no step, at rest after" in out  # stopped in place
+    for argv in (["--speed", "nan"], ["--output", str(tmp_path / "run.xyz")]):
+        proc = subprocess.run(
+            [sys.executable, str(EXAMPLES / "step_recovery.py"), *argv],
+            capture_output=True, text=True, cwd=tmp_path, timeout=600,
+        )  # fmt: skip
+        assert proc.returncode == 1 and proc.stderr.count("\n") == 1 and "error" in proc.stderr, proc.stderr
 
 
 def test_saturation_sweep_uses_the_cop_first_then_the_height():

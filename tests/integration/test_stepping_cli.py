@@ -38,6 +38,11 @@ def test_step_too_fast_exits_1(capsys):
         ["step", "--scenario", "C"],
         ["step", "--swing-refinements", "1"],
         ["step", "--swing-refinements", "3", "2"],
+        ["step", "--distance", "100"],  # the model has no leg: no step beyond 2 m
+        ["step", "--speed", "1e308"],
+        ["step", "--dt", "5"],
+        ["step", "--fps", "1e6"],
+        ["step", "--json", ""],
     ],
 )
 def test_bad_options_exit_2(argv, capsys):
@@ -82,3 +87,37 @@ def test_swing_refinements_help_states_the_controllers_default(capsys):
     text = " ".join(capsys.readouterr().out.split())
     stated = ", ".join(str(m) for m in SWING_REFINEMENTS)
     assert f"(default: StepStabilizer's, {stated};" in text
+
+
+@pytest.mark.parametrize(
+    "extra",
+    [
+        ["--plot", "{d}/same.png", "--map", "{d}/same.png"],
+        ["--staircase", "regular", "--map", "{d}/map.png"],
+        ["--study", "--plot", "{d}/study.png"],
+        ["--study", "--speed", "2"],
+    ],
+)
+def test_ignored_or_clashing_outputs_exit_2_before_work(extra, tmp_path, capsys):
+    with pytest.raises(SystemExit) as exc:
+        raise SystemExit(main(["step", *(a.format(d=tmp_path) for a in extra)]))
+    assert exc.value.code == 2 and "error" in capsys.readouterr().err
+    assert not list(tmp_path.iterdir())  # nothing written
+
+
+def test_verdict_over_every_candidate_and_a_step_at_once(capsys, tmp_path):
+    """With a grid the verdict counts the candidates; a step taken at the first cycle is a touchdown at 0."""
+    out_json = tmp_path / "run.json"
+    assert main(["step", "--criterion", "nearest", "--grid", "3", "3", "--json", str(out_json)]) == 0
+    text = capsys.readouterr().out
+    assert "one-step verdict   yes (3 of 9 candidates, initial state)" in text
+    assert "steps taken        1 (touchdown at 0.000 s)" in text and "on contact 1" in text
+
+
+def test_failed_run_skips_the_animation(tmp_path, capsys):
+    """A run that fails at its first cycle has nothing to animate: a note, exit 1, the figure still made."""
+    plot, video = tmp_path / "fail.png", tmp_path / "fail.gif"
+    assert main(["step", "--speed", "2.0", "--plot", str(plot), "--animate", str(video)]) == 1
+    text = capsys.readouterr().out
+    assert "animation          not made" in text and plot.exists() and not video.exists()
+    assert "capture point (linear pendulum)" in text

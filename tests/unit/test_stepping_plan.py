@@ -52,6 +52,22 @@ def test_too_fast_and_swing_time_statuses():
     assert 0.0 < plan.step_time_range[1] < 0.3 and "swing time" in plan.message
 
 
+@pytest.mark.parametrize(
+    ("target", "comd", "capture_point", "advice"),
+    [
+        (foot(0.45), [3.0, 0, 0], "(0.86, 0.00)", "nearer the capture point"),  # beyond the foothold
+        (foot(0.45), [-1.2, 0, 0], "(-0.34, 0.00)", "nearer the capture point"),  # behind the stance
+        (foot(0.45, z=50.0), [1.2, 0, 0], "(0.34, 0.00)", "a lower foothold"),  # above the CoM
+    ],
+)
+def test_too_fast_message_points_to_the_capture_point(target, comd, capture_point, advice):
+    """The hint names where to step (the linear pendulum's capture point, omega = sqrt(g / 0.8))."""
+    plan = plan_step(foot(0.0), [target], [0, 0, 0.8], comd, **KW)
+    assert plan.status is StepStatus.TOO_FAST
+    assert f"capture point (linear pendulum) is at {capture_point} m" in plan.message
+    assert advice in plan.message and "farther" not in plan.message
+
+
 def test_criteria_choose_differently():
     stance, near, far = foot(0.0), foot(0.3), foot(0.6)
     com, comd = [0, 0, 0.8], [0.9, 0, 0]

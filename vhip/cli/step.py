@@ -8,15 +8,16 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from typing import Any
 
 import numpy as np
 
-from ..exceptions import ProblemError
+from ..exceptions import ProblemError, RenderError
 from ..model.constants import DEFAULT_GRAVITY
 from ..viz.style import FIGURE_FORMATS
 from ..viz.video import FORMATS as VIDEO_FORMATS
-from ..viz.video import check_output
+from ..viz.video import MAX_FPS, check_output
 from ._common import add_push_argument, count, fmt, number, pushes_of, require_plot_extra
 
 DESCRIPTION = """\
@@ -34,9 +35,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """The options of ``vhip step``."""
     scene = parser.add_argument_group("scenario (world frame, metres)")
     scene.add_argument("--scenario", choices=("B", "A"), default="B", help="the notes' scenario")
-    scene.add_argument("--distance", type=number(0.0, strict=True), default=0.45, help="step length d [m]")
-    scene.add_argument("--rise", type=number(), default=0.0, help="height of the foothold [m] (stairs)")
-    scene.add_argument("--lateral", type=number(), default=0.0, help="lateral offset of the foothold [m]")
+    scene.add_argument(
+        "--distance",
+        type=number(0.0, MAX_REACH, strict=True),
+        default=0.45,
+        help=f"step length d [m] (at most {MAX_REACH:g}: leg reach is not modelled)",
+    )
+    scene.add_argument(
+        "--rise", type=number(-MAX_REACH, MAX_REACH), default=0.0, help="height of the foothold [m] (stairs)"
+    )
+    scene.add_argument(
+        "--lateral",
+        type=number(-MAX_REACH, MAX_REACH),
+        default=0.0,
+        help="lateral offset of the foothold [m]",
+    )
     scene.add_argument(
         "--grid",
         nargs=2,
@@ -45,7 +58,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="candidate footholds on a grid of NX x NY around the foothold (0.3 x 0.4 m) instead of one",
     )
-    scene.add_argument("--speed", type=number(), default=1.2, help="initial CoM speed along x [m/s]")
+    scene.add_argument(
+        "--speed", type=number(-MAX_SPEED, MAX_SPEED), default=1.2, help="initial CoM velocity along x [m/s]"
+    )
     add_push_argument(scene)
     ctl = parser.add_argument_group("stepping controller")
     ctl.add_argument(
@@ -67,7 +82,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="multiples of N of the finer grids a swing replan tries when none on the grid of N lands late "
         "enough (default: StepStabilizer's, 2; the option alone: none)",
     )
-    ctl.add_argument("--dt", type=number(0.0, strict=True), default=0.03, help="control period [s]")
+    ctl.add_argument("--dt", type=number(0.0, 1.0, strict=True), default=0.03, help="control period [s]")
     ctl.add_argument(
         "--duration",
         type=number(0.0, 600.0, strict=True),
@@ -88,11 +103,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--animate", metavar="FILE", help="render the run to .mp4 or .gif (needs the plot extra)"
     )
     out.add_argument(
-        "--fps", type=number(0.0, strict=True), default=30.0, help="frames per second of --animate"
+        "--fps", type=number(0.0, MAX_FPS, strict=True), default=30.0, help="frames per second of --animate"
     )
-    out.add_argument("--study", action="store_true", help="print the stepping notes' table (minutes)")
+    out.add_argument(
+        "--study", action="store_true", help="print the stepping notes' table instead of a run (minutes)"
+    )
 
 
+MAX_REACH = 2.0
+"""Largest foothold distance, rise and lateral offset [m] of a scenario: the model has no leg, so it
+would step (and rest) any distance away; 2 m is already more than a humanoid's reach."""
+MAX_SPEED = 20.0
+"""Largest initial speed [m/s] of a scenario."""
 DURATION = 5.0
 """Default simulated time [s] of a step scenario (and the rest time added to a staircase walk)."""
 SECONDS_PER_STEP = 2.0
@@ -102,27 +124,46 @@ _SCENE_DEFAULTS = {"distance": 0.45, "rise": 0.0, "lateral": 0.0, "speed": 1.2, 
 
 
 def check_scene(args: argparse.Namespace) -> None:
-    """Refuse scene options that a staircase walk would ignore (ProblemError naming them)."""
+    """Refuse options that ``--staircase`` or ``--study`` would ignore (ProblemError naming them)."""
+    if args.study:
+        given = [f"--{name}" for name, default in _SCENE_DEFAULTS.items() if getattr(args, name) != default]
+        given += [f"--{name}" for name in _OUTPUTS if getattr(args, name) is not None]
+        given += ["--staircase"] if args.staircase else []
+        if given:
+            raise ProblemError(
+                ", ".join(given),
+                [getattr(args, g[2:]) for g in given],
+                "not used with --study (it prints the notes' table, for their scenarios)",
+            )
+        return
     if not args.staircase:
         return
     given = [f"--{name}" for name, default in _SCENE_DEFAULTS.items() if getattr(args, name) != default]
+    if args.map is not None:
+        given.append("--map")
     if given:
         raise ProblemError(
             ", ".join(given),
             [getattr(args, g[2:]) for g in given],
-            "not used with --staircase (its contacts are fixed)",
+            "not used with --staircase (its contacts are fixed; a foothold map is of one scenario)",
         )
 
 
+_OUTPUTS = ("json", "plot", "map", "animate")
+
+
 def check_outputs(args: argparse.Namespace) -> None:
-    """Check every output path before any work (RenderError naming the option)."""
-    if args.json:
-        check_output(args.json, (".json",), "--json")
-    for option in ("plot", "map"):
-        if getattr(args, option):
-            check_output(getattr(args, option), FIGURE_FORMATS, f"--{option}")
-    if args.animate:
-        check_output(args.animate, VIDEO_FORMATS, "--animate")
+    """Check every output path before any work (RenderError naming the option); two may not share one."""
+    formats = {"json": (".json",), "plot": FIGURE_FORMATS, "map": FIGURE_FORMATS, "animate": VIDEO_FORMATS}
+    seen: dict[str, str] = {}
+    for option in _OUTPUTS:
+        path = getattr(args, option)
+        if path is None:
+            continue
+        resolved = os.path.realpath(check_output(path, formats[option], f"--{option}"))
+        if resolved in seen:
+            raise RenderError(f"--{seen[resolved]} and --{option} name the same file {path!r:.120}")
+        seen[resolved] = option
     if args.plot or args.map or args.animate:
         require_plot_extra(args.animate or None)
 
@@ -162,6 +203,7 @@ def _setup(args: argparse.Namespace) -> tuple[Any, list[Any], np.ndarray, np.nda
 def run(args: argparse.Namespace) -> int:
     """Run ``vhip step``; returns 0 when the CoM came to rest, 1 otherwise."""
     from ..analysis import stepping as study
+    from ..problem.status import Code
     from ..simulation import simulate
     from ..stepping import StepStabilizer, one_step_codes
 
@@ -179,13 +221,15 @@ def run(args: argparse.Namespace) -> int:
     if not walk:
         codes, _ = one_step_codes(
             stance,
-            candidates[:1],
+            candidates,
             com,
             comd,
             min_step_time=args.min_step_time,
             nb_steps=args.nb_steps,
+            full_search=False,
             **limits,
         )
+        capturable = int((codes[0] == Code.FEASIBLE_VERDICT.value).sum())
     pushes = pushes_of(args)
     duration = args.duration
     if duration is None:
@@ -195,11 +239,12 @@ def run(args: argparse.Namespace) -> int:
     lines = [
         f"vhip step: {'staircase ' + args.staircase if walk else 'scenario ' + args.scenario}, "
         f"{len(candidates)} candidate(s), min step time {args.min_step_time:g} s, dt {args.dt:g} s",
-        f"  initial speed      {math.sqrt(float(comd @ comd)):.2f} m/s",
+        "  initial velocity   (" + ", ".join(f"{x:.2f}" for x in comd) + ") m/s",
     ]
     if not walk:
-        verdict = "yes" if codes[0, 0] == -1 else "no"
-        lines.append(f"  one-step verdict   {verdict} (first foothold, first cycle)")
+        verdict = "yes" if capturable else "no"
+        among = f"{capturable} of {len(candidates)} candidates, " if len(candidates) > 1 else ""
+        lines.append(f"  one-step verdict   {verdict} ({among}initial state)")
     landed = result.support_switch_times
     shown = ", ".join(f"{t:.3f}" for t in landed[:4]) + " s"
     if len(landed) > 4:
@@ -208,7 +253,8 @@ def run(args: argparse.Namespace) -> int:
     lines.append(f"  steps taken        {controller.steps}{when}")
     if m["came_to_rest"]:
         lines.append(
-            f"  came to rest       yes, after {m['time_to_rest']:.2f} s on contact {result.contact_index[-1]}"
+            f"  came to rest       yes, after {m['time_to_rest']:.2f} s on contact "
+            f"{next(i for i, c in enumerate(result.contacts) if c is result.final_contact)}"
         )
     else:
         lines.append(f"  came to rest       no: {m['failure'] or 'not within the duration'}")
@@ -222,7 +268,8 @@ def run(args: argparse.Namespace) -> int:
         times = np.array(controller.cycle_plan_times) * 1e6
         lines.append(
             f"  plan time / cycle  median {np.median(times):.0f} us, p99 {np.percentile(times, 99):.0f} us, "
-            f"max {times.max():.0f} us ({len(times)} cycles, {len(controller.plan_times)} plans)"
+            f"max {times.max():.0f} us ({_count(len(times), 'cycle')}, "
+            f"{_count(len(controller.plan_times), 'plan')})"
         )
     print("\n".join(lines))
     if args.json:
@@ -235,17 +282,33 @@ def run(args: argparse.Namespace) -> int:
         from ..stepping.maps import FootholdGrid, foothold_map
         from ..viz.step_plots import save_foothold_map
 
-        x0 = stance.position[0]
-        grid = FootholdGrid(x=np.linspace(x0 - 0.8, x0 + 0.8, 81), y=np.linspace(-0.6, 0.6, 61), z=args.rise)
-        fmap = foothold_map(stance, grid, com, comd, min_step_time=args.min_step_time, **limits)
-        print(
-            f"  foothold map       {save_foothold_map(fmap, stance, args.map)} ({fmap.rate:.0f} footholds/s)"
+        # the stance +-0.8 m x +-0.6 m, and 0.5 m around the (linear pendulum's) capture point, near which
+        # the capturable footholds begin (without a swing-time limit they extend without end: no leg reach)
+        x0, y0 = stance.position[:2]
+        xi = com[:2] + comd[:2] * math.sqrt((com[2] - stance.position[2]) / G)
+        x_lo, x_hi = min(x0 - 0.8, xi[0] - 0.5), max(x0 + 0.8, xi[0] + 0.5)
+        y_lo, y_hi = min(y0 - 0.6, xi[1] - 0.5), max(y0 + 0.6, xi[1] + 0.5)
+        grid = FootholdGrid(
+            x=np.linspace(x_lo, x_hi, max(81, round(50 * (x_hi - x_lo)) + 1)),
+            y=np.linspace(y_lo, y_hi, max(61, round(50 * (y_hi - y_lo)) + 1)),
+            z=args.rise,
         )
-    if args.animate:
+        fmap = foothold_map(
+            stance, grid, com, comd, min_step_time=args.min_step_time, nb_steps=args.nb_steps, **limits
+        )
+        saved = save_foothold_map(fmap, stance, args.map, candidates=candidates, com=com, capture_point=xi)
+        print(f"  foothold map       {saved} ({fmap.rate:.0f} footholds/s)")
+    if args.animate and len(result.t) == 0:
+        print("  animation          not made: the run has no control cycle (it failed at the first)")
+    elif args.animate:
         from ..viz.step_plots import animate_step_run
 
         print(f"  animation          {animate_step_run(result, args.animate, fps=args.fps)}")
     return 0 if result.came_to_rest else 1
+
+
+def _count(number: int, noun: str) -> str:
+    return f"{number} {noun}{'' if number == 1 else 's'}"
 
 
 __all__ = ["DESCRIPTION", "add_arguments", "check_outputs", "run"]

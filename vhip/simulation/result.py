@@ -153,13 +153,19 @@ class SimulationResult:
 
     @property
     def support_switch_times(self) -> NDArray[np.float64]:
-        """Times [s] at which the support changed: within a cycle at a touchdown, else at a cycle's start."""
+        """Times [s] at which the support changed: within a cycle at a touchdown, else at a cycle's start.
+
+        A run whose first cycle is already on another contact than :attr:`contact` (a step at once)
+        switched at its start time.
+        """
         within = [time for time, _index, _cop in self.touchdowns]
-        changes = np.nonzero(np.diff(self.contact_index) != 0)[0] + 1
+        changes = list(np.nonzero(np.diff(self.contact_index) != 0)[0] + 1)
+        if len(self.contact_index) and self.contacts[int(self.contact_index[0])] is not self.contact:
+            changes.insert(0, 0)
         at_start = [
             float(self.t[k])
             for k in changes
-            if not any(self.t[k - 1] < time <= self.t[k] + 1e-9 for time in within)
+            if k == 0 or not any(self.t[k - 1] < time <= self.t[k] + 1e-9 for time in within)
         ]
         return np.array(sorted(within + at_start))
 

@@ -320,10 +320,7 @@ def plan_pairs(
             )
         else:
             status = StepStatus.TOO_FAST
-            message = (
-                f"no candidate foothold ({len(pairs)} tried) can bring this state to rest in one step, "
-                "even stepping at once: a farther foothold or a second step is needed"
-            )
+            message = _too_fast_message(stance, contacts, com, comd, data.limits.gravity)
         return _not_found(stance, status, message, elapsed, criterion, tuple(statuses), best_latest)
     _, k, res, out = best
     return _found(stance, contacts[k], k, res, out, data, elapsed, criterion, tuple(statuses))
@@ -390,6 +387,33 @@ def _found(
         statuses=statuses,
         stance=stance,
     )
+
+
+def _too_fast_message(
+    stance: Contact,
+    contacts: Sequence[Contact],
+    com: NDArray[np.float64],
+    comd: NDArray[np.float64],
+    gravity: float,
+) -> str:
+    r"""Why no candidate works even stepping at once, and where a foothold would help.
+
+    The direction is the linear inverted pendulum's capture point :math:`\mathbf{c} +
+    \dot{\mathbf{c}} / \omega`, :math:`\omega = \sqrt{g / z}` with z the CoM height above the
+    stance (a guide, not the VHIP's verdict).
+    """
+    height = float(com[2] - stance.position[2])
+    xi = com[:2] + comd[:2] / math.sqrt(gravity / height) if height > 0.0 else com[:2]
+    gaps = [float(np.hypot(*(c.position[:2] - xi))) for c in contacts]
+    k = int(np.argmin(gaps))
+    text = (
+        f"no candidate foothold ({len(contacts)} tried) can bring this state to rest in one step, even "
+        f"stepping at once; the capture point (linear pendulum) is at ({xi[0]:.2f}, {xi[1]:.2f}) m, "
+        f"{gaps[k]:.2f} m from the nearest candidate"
+    )
+    if all(c.position[2] >= com[2] for c in contacts):
+        return text + ", and every candidate is at or above the CoM: a lower foothold is needed"
+    return text + ": a foothold nearer the capture point, or a second step, is needed"
 
 
 def _not_found(

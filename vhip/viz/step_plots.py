@@ -14,6 +14,7 @@ r"""Figures of stepping: a run with support switches, and foothold maps.
 from __future__ import annotations
 
 import os
+import textwrap
 from typing import Any
 
 import numpy as np
@@ -67,7 +68,8 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
         else:  # one entry for the whole walk: the colours follow the support
             label = "CoP (coloured by support)" if n == 0 else None
         top.plot(*result.cop[sel, :2].T, ".", color=_support_color(int(k)), ms=4, label=label)
-    top.plot(*result.rest_point[:2], "*", color="k", ms=10, label="rest point")
+    # open and under the CoPs, which end there
+    top.plot(*result.rest_point[:2], "*", mfc="none", mec="k", ms=12, zorder=1.5, label="rest point")
     top.set_aspect("equal", adjustable="datalim")
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
@@ -110,20 +112,28 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
         ax.grid(alpha=0.3)
         ax.legend(fontsize="x-small", loc="upper right")
     steps = len(touchdowns(result))
-    fig.suptitle(
-        title
-        if title is not None
-        else f"Stepping run: {steps} step(s), came to rest: {'yes' if result.came_to_rest else 'no'}",
-        fontsize="large",
-    )
+    if title is None:
+        title = f"Stepping run: {steps} step(s), came to rest: {'yes' if result.came_to_rest else 'no'}"
+        if result.failure:
+            title += "\n" + textwrap.fill(result.failure, 120, max_lines=3, placeholder=" ...")
+    fig.suptitle(title, fontsize="large")
     fig.savefig(path, dpi=110)
     return path
 
 
 def save_foothold_map(
-    fmap: FootholdMap, stance: Any, path: str | os.PathLike[str], title: str | None = None
+    fmap: FootholdMap,
+    stance: Any,
+    path: str | os.PathLike[str],
+    title: str | None = None,
+    candidates: Any = (),
+    com: Any = None,
+    capture_point: Any = None,
 ) -> str:
-    """Save a foothold map: capturable footholds (and the latest touchdown [s] with a swing-time limit)."""
+    """Save a foothold map: capturable footholds (and the latest touchdown [s] with a swing-time limit).
+
+    ``candidates`` (contacts), ``com`` and ``capture_point`` (horizontal points [m]) are marked when given.
+    """
     path = check_figure_path(path)
     grid = fmap.grid
     x = np.asarray(grid.x)
@@ -138,7 +148,21 @@ def save_foothold_map(
     else:
         image = ax.imshow(fmap.capturable.astype(float), origin="lower", extent=extent, aspect="auto",
                           cmap="Greens", vmin=0.0, vmax=1.0)  # fmt: skip
+    from matplotlib.patches import Patch
+
     _draw_feet_top(ax, [stance])
+    handles = []
+    if not (fmap.min_step_time > 0.0 and fmap.full_search):
+        handles.append(Patch(color=image.cmap(0.85), label="capturable in one step"))
+    if len(candidates):
+        points = np.array([c.position[:2] for c in candidates])
+        handles += ax.plot(*points.T, "o", mfc="none", mec="tab:orange", ms=6, label="candidate footholds")
+    if com is not None:
+        handles += ax.plot(*np.asarray(com)[:2], "o", color=COLORS["com"], ms=6, label="CoM")
+    if capture_point is not None:
+        handles += ax.plot(*np.asarray(capture_point)[:2], "x", color="k", ms=8, label="capture point (LIP)")
+    if handles:
+        ax.legend(handles=handles, fontsize="x-small", loc="upper left")
     ax.set_xlabel("foothold x [m]")
     ax.set_ylabel("foothold y [m]")
     share = 100.0 * fmap.capturable.mean()
