@@ -32,6 +32,16 @@ def test_step_figure_and_animation(tmp_path):
     assert (tmp_path / "run.gif").stat().st_size > 1_000 and gif.endswith(".gif")
 
 
+def test_animation_support_follows_the_touchdown():
+    """The frames name the support; it changes at the touchdown, also within a cycle."""
+    from vhip.viz.animation import support_at
+
+    _, result = stepping_run()
+    (landing,) = result.support_switch_times
+    times = np.array([0.0, landing - 1e-3, landing + 1e-3, 1.5])
+    assert support_at(result, times).tolist() == [0, 0, 1, 1]
+
+
 def test_foothold_map_array_and_figure(tmp_path):
     from vhip.viz.step_plots import save_foothold_map
 

@@ -65,8 +65,12 @@ def animate_run(
     max_frames: int | None = None,
     elev: float = 20.0,
     azim: float = -60.0,
+    title: str = "VHIP push recovery (vertical axis not to scale)",
 ) -> str:
     r"""Render a run to an ``.mp4`` or ``.gif`` file.
+
+    With several contacts (steps), each frame names the contact in support, and the CoP trace
+    breaks where the support changes.
 
     Args:
         result: A closed-loop run (from :func:`vhip.simulation.simulate`).
@@ -82,6 +86,7 @@ def animate_run(
             integer in [1, :data:`MAX_FRAMES`], or None for the whole run.
         elev: Camera elevation [deg], finite.
         azim: Camera azimuth [deg], finite.
+        title: The figure's title.
 
     Returns:
         The path written.
@@ -114,6 +119,14 @@ def animate_run(
         )
     times = np.minimum(np.arange(count) / fps, result.final_time)
     coms, cops, lambdas = frame_states(result, times)
+    support = support_at(result, times)
+    cop_path, cop_ends = [], []  # the CoP trace, with a gap (NaN) at each change of support
+    for n in range(count):
+        if n and support[n] != support[n - 1]:
+            cop_path.append(np.full(3, np.nan))
+        cop_path.append(cops[n])
+        cop_ends.append(len(cop_path))
+    cop_trace_points = np.array(cop_path)
     require("matplotlib")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -139,21 +152,35 @@ def animate_run(
     (foot,) = ax.plot([], [], [], "o", color=COLORS["cop"], ms=5)
     ax.legend(fontsize="x-small", loc="upper left")
     label = fig.text(0.98, 0.97, "", ha="right", va="top", fontsize="small")
-    fig.suptitle("VHIP push recovery (vertical axis not to scale)", fontsize="medium", x=0.02, ha="left")
+    fig.suptitle(str(title), fontsize="medium", x=0.02, ha="left")
     with VideoWriter(text, fps) as writer:
         for n in progress_bar(
             range(count), desc="rendering", unit="frame", enabled=None if progress else False
         ):
             trace.set_data_3d(*coms[: n + 1].T)
-            cop_trace.set_data_3d(*cops[: n + 1].T)
+            cop_trace.set_data_3d(*cop_trace_points[: cop_ends[n]].T)
             leg.set_data_3d(*np.stack([cops[n], coms[n]]).T)
             mass.set_data_3d([coms[n, 0]], [coms[n, 1]], [coms[n, 2]])
             foot.set_data_3d([cops[n, 0]], [cops[n, 1]], [cops[n, 2]])
-            label.set_text(f"t = {times[n]:.2f} s\n$\\lambda$ = {lambdas[n]:.2f} s$^{{-2}}$")
+            text_n = f"t = {times[n]:.2f} s\n$\\lambda$ = {lambdas[n]:.2f} s$^{{-2}}$"
+            if len(result.contacts) > 1:
+                text_n += f"\nsupport: contact {support[n]}"
+            label.set_text(text_n)
             canvas.draw()
             rgba = np.asarray(canvas.buffer_rgba())
             writer.write(rgba[:, :, :3])
     return text
+
+
+def support_at(result: SimulationResult, times: NDArray[np.float64]) -> NDArray[np.int64]:
+    """Index in ``result.contacts`` of the contact in support at each time [s] (touchdowns within a
+    cycle included)."""
+    cycle = np.clip(np.searchsorted(result.t, times, side="right") - 1, 0, len(result.t) - 1)
+    support = np.asarray(result.contact_index)[cycle].astype(np.int64)
+    for time, index, _cop in result.touchdowns:
+        k = np.searchsorted(result.t, time, side="right") - 1  # the cycle of the touchdown
+        support[(cycle == k) & (times >= time)] = index
+    return support
 
 
 def _figure_size(size: Any, dpi: float) -> tuple[int, int]:

@@ -178,6 +178,7 @@ def animate_step_run(
     result: SimulationResult, path: str | os.PathLike[str], fps: float = 30, **kwargs: Any
 ) -> str:
     """Animation of a stepping run (module docstring); returns the path."""
+    kwargs.setdefault("title", "VHIP stepping: support switches at touchdown (vertical axis not to scale)")
     return animate_run(result, path, fps=fps, **kwargs)
 
 
