@@ -156,3 +156,27 @@ def test_errors_are_vhip_errors():
     with pytest.raises(VHIPError, match="--step") as info:
         command.run(parsed_args("--step", "--physics", no_progress=True))
     assert isinstance(info.value, HumanoidError) and isinstance(info.value, ValueError)
+
+
+def test_frames_outline_the_landing_foothold_until_touchdown():
+    from types import SimpleNamespace
+
+    from vhip.humanoid.render_video import frame_overlays
+
+    n = 5
+    trajectory = SimpleNamespace(
+        t=np.arange(n) * 0.1, com=np.zeros((n, 3)), com_ref=np.zeros((n, 3)), cop=np.zeros((n, 3))
+    )
+    support = [0, 0, 0, 1, 1]
+    landing = np.ones((4, 3))
+    overlays = list(
+        frame_overlays(
+            trajectory,
+            np.arange(n),
+            lambda k: np.zeros((4, 3)),
+            lambda k, err: [f"{k}"],
+            lambda k: landing if support[k] == 0 else None,
+        )
+    )
+    assert [o.target is landing for o in overlays] == [True, True, True, False, False]
+    assert overlays[-1].target is None

@@ -47,6 +47,8 @@ CAMERA_ELEVATION = -22.0
 #: Opacity of the robot's meshes, of its feet, of its pelvis: see-through so that the overlay shows.
 ROBOT_ALPHA, FOOT_ALPHA, PELVIS_ALPHA = 0.75, 0.3, 0.4
 TRAIL_RGBA = (0.1, 0.6, 0.2, 0.6)
+#: The landing foothold of a step, outlined until touchdown.
+TARGET_RGBA = (0.1, 0.35, 0.9, 1.0)
 #: Camera azimuth and elevation [deg] of the stepping video: from the robot's left, nearly level
 #: (the step in profile, the swing foot in front of the stance one).
 STEP_CAMERA = (265.0, -4.0)
@@ -61,6 +63,7 @@ class Overlay(NamedTuple):
         com: CoM.
         trail: Earlier CoM positions (n x 3), drawn as small spheres.
         caption: Text lines written in the top-left corner.
+        target: A landing foothold's polygon (n x 3) outlined in blue, or None.
     """
 
     polygon: NDArray[np.float64]
@@ -68,6 +71,7 @@ class Overlay(NamedTuple):
     com: NDArray[np.float64]
     trail: NDArray[np.float64]
     caption: Sequence[str]
+    target: NDArray[np.float64] | None = None
 
 
 def offscreen_gl() -> None:
@@ -156,6 +160,9 @@ class OffscreenRenderer:
         polygon = overlay.polygon
         for i in range(len(polygon)):
             add_marker(scene, "line", CONTACT_RGBA, polygon[i], polygon[(i + 1) % len(polygon)], 0.004)
+        target = overlay.target if overlay.target is not None else ()
+        for i in range(len(target)):
+            add_marker(scene, "line", TARGET_RGBA, target[i], target[(i + 1) % len(target)], 0.006)
         for point in overlay.trail:
             add_marker(scene, "sphere", TRAIL_RGBA, point, size=0.006)
         add_marker(scene, "line", LEG_RGBA, overlay.cop, overlay.com, 0.006)
@@ -324,10 +331,12 @@ def frame_overlays(
     indices: NDArray[np.int64],
     polygon_at: Callable[[int], NDArray[np.float64]],
     caption_at: Callable[[int, float], list[str]],
+    target_at: Callable[[int], NDArray[np.float64] | None] | None = None,
 ) -> Iterator[Overlay]:
     """The overlay of each frame: support polygon, CoP, CoM, the reference CoM's trail and a caption.
 
-    ``caption_at(k, err)`` gets the sample index and the CoM tracking error there [m].
+    ``caption_at(k, err)`` gets the sample index and the CoM tracking error there [m];
+    ``target_at(k)`` the landing foothold to outline at sample k (None: none).
     """
     err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
     trail_step = max(1, len(trajectory.t) // 120)
@@ -338,6 +347,7 @@ def frame_overlays(
             com=trajectory.com[k],
             trail=trajectory.com_ref[0:k:trail_step],
             caption=caption_at(k, float(err[k])),
+            target=target_at(k) if target_at is not None else None,
         )
 
 
@@ -411,7 +421,7 @@ def step_caption(trajectory: StepTrajectory, k: int, err: float) -> list[str]:
     return [
         f"JVRC-1 push recovery by one step (vhip StepStabilizer + whole-body IK)   t = {t:.2f} s",
         f"{phase}   touchdown at {trajectory.touchdown:.2f} s   CoM tracking error {err * 1e3:.2f} mm",
-        "red: CoP   green: CoM   black: pendulum leg   yellow: support polygon",
+        "red: CoP   green: CoM   black: pendulum leg   yellow: support polygon   blue: landing foothold",
     ]
 
 
@@ -441,8 +451,13 @@ def render_step_video(
     mid_swing = 0.5 * (trajectory.liftoff + trajectory.touchdown)
     png_index = int(np.argmin(np.abs(trajectory.t[indices] - mid_swing)))
     polygons = [c.world_vertices + 0.002 * c.normal for c in trajectory.contacts]
+    landing = polygons[-1]
     overlays = frame_overlays(
-        trajectory, indices, lambda k: polygons[trajectory.support[k]], partial(step_caption, trajectory)
+        trajectory,
+        indices,
+        lambda k: polygons[trajectory.support[k]],
+        partial(step_caption, trajectory),
+        lambda k: landing if trajectory.support[k] != len(polygons) - 1 else None,  # until touchdown
     )
     return render_frames(
         robot,
