@@ -63,3 +63,16 @@ def test_pendulum_state_rejects_bad_input():
     p = vhip.InvertedPendulum(np.array([0, 0, 0.8]), np.zeros(3), G)
     p.step(np.zeros(3), G / 0.8, 1.0)
     assert np.allclose(p.com, [0, 0, 0.8]) and np.allclose(p.comd, 0)
+
+
+def test_lip_capture_point_stops_the_linear_pendulum():
+    """Held at xi = c + cdot / omega, the constant-height pendulum (lambda = g / h) comes to rest above it."""
+    from vhip.model import lip_capture_point
+
+    com, comd, h = np.array([0.1, -0.2, 0.8]), np.array([1.2, 0.3, 0.0]), 0.8
+    xi = lip_capture_point(com[:2], comd[:2], h)
+    assert xi == pytest.approx(com[:2] + comd[:2] * np.sqrt(h / 9.81))
+    cop = np.array([xi[0], xi[1], 0.0])
+    c, cd = integrate(com, comd, cop, 9.81 / h, 8.0)
+    assert np.linalg.norm(cd) < 1e-3 and c[:2] == pytest.approx(xi, abs=1e-3)
+    assert lip_capture_point(com[:2], comd[:2], 0.0) == pytest.approx(com[:2])  # no height: the CoM

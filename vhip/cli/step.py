@@ -7,7 +7,6 @@ Default: scenario B of the stepping notes (CoM above the stance foot, one footho
 from __future__ import annotations
 
 import argparse
-import math
 import os
 from typing import Any
 
@@ -279,13 +278,14 @@ def run(args: argparse.Namespace) -> int:
 
         print(f"  figure             {save_step_figure(result, args.plot)}")
     if args.map and not walk:
+        from ..model.pendulum import lip_capture_point
         from ..stepping.maps import FootholdGrid, foothold_map
         from ..viz.step_plots import save_foothold_map
 
         # the stance +-0.8 m x +-0.6 m, and 0.5 m around the (linear pendulum's) capture point, near which
         # the capturable footholds begin (without a swing-time limit they extend without end: no leg reach)
         x0, y0 = stance.position[:2]
-        xi = com[:2] + comd[:2] * math.sqrt((com[2] - stance.position[2]) / G)
+        xi = lip_capture_point(com[:2], comd[:2], com[2] - stance.position[2], G)
         x_lo, x_hi = min(x0 - 0.8, xi[0] - 0.5), max(x0 + 0.8, xi[0] + 0.5)
         y_lo, y_hi = min(y0 - 0.6, xi[1] - 0.5), max(y0 + 0.6, xi[1] + 0.5)
         grid = FootholdGrid(

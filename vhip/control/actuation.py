@@ -53,6 +53,7 @@ from numpy.typing import ArrayLike, NDArray
 from .. import _validation as check
 from ..exceptions import ProblemError
 from ..model.contact import Contact
+from ..model.pendulum import lip_capture_point
 from .controls import Controls
 
 #: Relative size under which a half-plane normal counts as zero (a vertical joint axis gives no CoP bound).
@@ -524,8 +525,7 @@ def braking_fallback(
     v = check.vector3("comd", comd)
     z_f = check.positive("target_height", target_height, unit="m")
     g = check.positive("gravity", gravity, unit="m s^-2")
-    omega = math.sqrt(g / z_f)
-    cop = region.project_inside(c + v / omega, margin)
+    cop = region.project_inside(lip_capture_point(c, v, z_f, g), margin)
     height = region.height_above(c)
     kp, kd = height_gains
     accel = -kp * (height - z_f) - kd * float(v @ region.normal)

@@ -2,7 +2,7 @@
 
 from .constants import DEFAULT_GRAVITY
 from .contact import Contact, check_rpy, rotation_from_rpy
-from .pendulum import InvertedPendulum, com_acceleration, integrate
+from .pendulum import InvertedPendulum, com_acceleration, integrate, lip_capture_point
 
 __all__ = [
     "DEFAULT_GRAVITY",
@@ -11,5 +11,6 @@ __all__ = [
     "check_rpy",
     "com_acceleration",
     "integrate",
+    "lip_capture_point",
     "rotation_from_rpy",
 ]

@@ -180,12 +180,32 @@ class InvertedPendulum:
         return InvertedPendulum(self.com.copy(), self.comd.copy(), self.gravity)
 
 
+def lip_capture_point(
+    com: NDArray[np.float64], comd: NDArray[np.float64], height: float, gravity: float = DEFAULT_GRAVITY
+) -> NDArray[np.float64]:
+    r"""Capture point of the linear inverted pendulum at height ``height`` [m] above its ground [m].
+
+    .. math::
+
+        \boldsymbol{\xi} = \mathbf{c} + \dot{\mathbf{c}} / \omega, \qquad \omega = \sqrt{g / h}
+
+    (the point where a constant-height pendulum comes to rest with its CoP held there), of the
+    components given (pass x, y for the horizontal point). A guide for the VHIP, whose capturable
+    set is larger; ``height <= 0`` gives the CoM itself.
+    """
+    c = np.asarray(com, dtype=float)
+    if not height > 0.0:
+        return c.copy()
+    return c + np.asarray(comd, dtype=float) / math.sqrt(gravity / height)
+
+
 __all__ = [
     "DEFAULT_GRAVITY",
     "InvertedPendulum",
     "com_acceleration",
     "integrate",
     "integrate_unchecked",
+    "lip_capture_point",
     "step_coefficients",
     "vertical_step",
 ]

@@ -35,7 +35,7 @@ from .._jit import ensure_compiled
 from ..exceptions import PlanError, ProblemError, StateError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
-from ..model.pendulum import integrate
+from ..model.pendulum import integrate, lip_capture_point
 from ..problem.solution import CaptureSolution
 from ..problem.status import STATUS_OF_CODE, Code, SolutionStatus
 from ..solvers.dedicated.kernel import MAX_ITERATIONS
@@ -396,20 +396,14 @@ def _too_fast_message(
     comd: NDArray[np.float64],
     gravity: float,
 ) -> str:
-    r"""Why no candidate works even stepping at once, and where a foothold would help.
-
-    The direction is the linear inverted pendulum's capture point :math:`\mathbf{c} +
-    \dot{\mathbf{c}} / \omega`, :math:`\omega = \sqrt{g / z}` with z the CoM height above the
-    stance (a guide, not the VHIP's verdict).
-    """
-    height = float(com[2] - stance.position[2])
-    xi = com[:2] + comd[:2] / math.sqrt(gravity / height) if height > 0.0 else com[:2]
+    """Why no candidate works even stepping at once, and where a foothold would help (the linear
+    pendulum's capture point at the CoM height above the stance: a guide, not the VHIP's verdict)."""
+    xi = lip_capture_point(com[:2], comd[:2], float(com[2] - stance.position[2]), gravity)
     gaps = [float(np.hypot(*(c.position[:2] - xi))) for c in contacts]
-    k = int(np.argmin(gaps))
     text = (
         f"no candidate foothold ({len(contacts)} tried) can bring this state to rest in one step, even "
         f"stepping at once; the capture point (linear pendulum) is at ({xi[0]:.2f}, {xi[1]:.2f}) m, "
-        f"{gaps[k]:.2f} m from the nearest candidate"
+        f"{min(gaps):.2f} m from the nearest candidate"
     )
     if all(c.position[2] >= com[2] for c in contacts):
         return text + ", and every candidate is at or above the CoM: a lower foothold is needed"
