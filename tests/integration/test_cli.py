@@ -272,3 +272,20 @@ def test_a_state_the_2d_controller_cannot_act_on_is_a_one_line_error(capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("vhip: error:") and "sagittal" in err and "--controller 3d" in err
+
+
+@pytest.mark.parametrize("value", ["-1e-1", "-.5E0", "-2.", "-0.1"])
+def test_negative_numbers_in_any_notation_are_values(value, capsys):
+    """argparse alone takes ``-1e-1`` for an option; the vhip parser reads it as a number."""
+    assert main(["simulate", "--velocity", "0.3", value, "0", "--duration", "0.3"]) in (0, 1)
+    assert f"[0.3, {float(value)}, 0.0]" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("value", ["-inf", "-nan", "-Infinity"])
+def test_negative_non_finite_values_get_the_option_s_message(value):
+    proc = subprocess.run(
+        [sys.executable, "-m", "vhip.cli", "simulate", "--dt", value], capture_output=True, text=True
+    )
+    assert (
+        proc.returncode == 2 and "argument --dt" in proc.stderr and "expected one argument" not in proc.stderr
+    )

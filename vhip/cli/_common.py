@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 from collections.abc import Callable
 from typing import Any
@@ -27,8 +28,19 @@ COP_MARGIN = 0.0
 MAX_FOOT_HALF_SIZE = 5.0
 
 
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$", re.IGNORECASE)
+"""A value, not an option: argparse's own pattern misses exponents and inf (``--push 0.1 -1e-1 0 0``)."""
+
+
 class Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line ``vhip: error: ...`` and exit status 2."""
+    """An argument parser whose errors are one line ``vhip: error: ...`` and exit status 2.
+
+    Negative numbers in any float notation (``-1e-3``, ``-inf``) are values (:data:`NEGATIVE_NUMBER`).
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
     def error(self, message: str) -> None:  # type: ignore[override]
         sys.stderr.write(f"vhip: error: {message}\n")
