@@ -14,6 +14,7 @@ at touchdown and comes to rest above the new foot (stiffness in
 from __future__ import annotations
 
 import argparse
+import sys
 
 import vhip
 from vhip.viz.step_plots import save_step_figure, touchdowns
@@ -23,8 +24,8 @@ from vhip.viz.video import check_output
 G = 9.81
 
 
-def main(argv: list[str] | None = None) -> str:
-    """Simulate the step and save its figure; returns the path written."""
+def main(argv: list[str] | None = None) -> str | None:
+    """Simulate the step and save its figure; returns the path written, or None if not at rest."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--output", "-o", default="step_recovery.png", help="figure file (.png, .pdf, .svg)")
     parser.add_argument("--speed", type=float, default=0.9, help="initial forward CoM speed [m/s]")
@@ -44,11 +45,13 @@ def main(argv: list[str] | None = None) -> str:
         + (f"touchdown at {landed}, " if landed else "no step, ")
         + (f"at rest after {rest:.2f} s" if rest else "not at rest")
     )
-    return path
+    return path if rest else None
 
 
 if __name__ == "__main__":
     try:
-        main()
-    except vhip.VHIPError as exc:  # bad input: one line, as the CLI says it
-        raise SystemExit(f"step_recovery.py: error: {exc}") from None
+        found = main()
+    except vhip.VHIPError as exc:  # bad input: one line and exit status 2, as the vhip command
+        print(f"step_recovery.py: error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
+    raise SystemExit(0 if found else 1)  # 1: not at rest

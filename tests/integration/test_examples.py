@@ -53,7 +53,7 @@ def test_step_example_steps_once_when_in_place_is_not_enough(tmp_path):
             [sys.executable, str(EXAMPLES / "step_recovery.py"), *argv],
             capture_output=True, text=True, cwd=tmp_path, timeout=600,
         )  # fmt: skip
-        assert proc.returncode == 1 and proc.stderr.count("\n") == 1 and "error" in proc.stderr, proc.stderr
+        assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "error" in proc.stderr, proc.stderr
 
 
 def test_saturation_sweep_uses_the_cop_first_then_the_height():

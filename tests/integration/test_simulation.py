@@ -152,6 +152,7 @@ def test_touchdown_within_a_cycle_splits_the_integration():
     assert np.allclose(cops[0], stance.position) and np.allclose(cops[1], landing.position)
     assert np.allclose(coms[2], result.com[3], atol=1e-14)
     assert result.to_dict()["touchdowns"][0]["contact_index"] == 1
+    assert result.to_dict()["support_switch_times"] == pytest.approx([0.07])
 
 
 @pytest.mark.parametrize("offset", [0.0, 0.03, 0.5, float("nan")])

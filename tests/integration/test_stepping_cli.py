@@ -20,6 +20,7 @@ def test_step_run_and_outputs(tmp_path, capsys):
     text = capsys.readouterr().out
     assert code == 0, text
     assert "steps taken        1" in text and "came to rest       yes" in text and "plan time" in text
+    assert "CoM height" in text and "above the support" in text
     assert json.loads(out_json.read_text())["metrics"]["came_to_rest"] is True
     assert plot.stat().st_size > 10_000 and fmap.stat().st_size > 10_000
 
@@ -43,6 +44,7 @@ def test_step_too_fast_exits_1(capsys):
         ["step", "--dt", "5"],
         ["step", "--fps", "1e6"],
         ["step", "--json", ""],
+        ["step", "--distance", "0.1"],  # the feet would overlap: named as --distance
     ],
 )
 def test_bad_options_exit_2(argv, capsys):
@@ -112,6 +114,7 @@ def test_verdict_over_every_candidate_and_a_step_at_once(capsys, tmp_path):
     text = capsys.readouterr().out
     assert "one-step verdict   yes (3 of 9 candidates, initial state)" in text
     assert "steps taken        1 (touchdown at 0.000 s)" in text and "on contact 1" in text
+    assert json.loads(out_json.read_text())["support_switch_times"] == [0.0]  # the JSON agrees
 
 
 def test_failed_run_skips_the_animation(tmp_path, capsys):

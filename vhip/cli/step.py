@@ -36,9 +36,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     scene.add_argument("--scenario", choices=("B", "A"), default="B", help="the notes' scenario")
     scene.add_argument(
         "--distance",
-        type=number(0.0, MAX_REACH, strict=True),
+        type=number(-MAX_REACH, MAX_REACH),
         default=0.45,
-        help=f"step length d [m] (at most {MAX_REACH:g}: leg reach is not modelled)",
+        help=f"step length d [m], negative for a step back (|d| at most {MAX_REACH:g}: leg reach is not "
+        "modelled; the feet, 0.24 m long, may not overlap)",
     )
     scene.add_argument(
         "--rise", type=number(-MAX_REACH, MAX_REACH), default=0.0, help="height of the foothold [m] (stairs)"
@@ -131,7 +132,7 @@ def check_scene(args: argparse.Namespace) -> None:
         if given:
             raise ProblemError(
                 ", ".join(given),
-                [getattr(args, g[2:]) for g in given],
+                _values(args, given),
                 "not used with --study (it prints the notes' table, for their scenarios)",
             )
         return
@@ -143,9 +144,15 @@ def check_scene(args: argparse.Namespace) -> None:
     if given:
         raise ProblemError(
             ", ".join(given),
-            [getattr(args, g[2:]) for g in given],
+            _values(args, given),
             "not used with --staircase (its contacts are fixed; a foothold map is of one scenario)",
         )
+
+
+def _values(args: argparse.Namespace, options: list[str]) -> Any:
+    """The values of command-line options, one alone as itself (for the error messages)."""
+    values = [getattr(args, option[2:].replace("-", "_")) for option in options]
+    return values[0] if len(values) == 1 else values
 
 
 _OUTPUTS = ("json", "plot", "map", "animate")
@@ -218,16 +225,20 @@ def run(args: argparse.Namespace) -> int:
         criterion=args.criterion, sequence=walk, swing_refinements=args.swing_refinements, **limits,
     )  # fmt: skip
     if not walk:
-        codes, _ = one_step_codes(
-            stance,
-            candidates,
-            com,
-            comd,
-            min_step_time=args.min_step_time,
-            nb_steps=args.nb_steps,
-            full_search=False,
-            **limits,
-        )
+        try:
+            codes, _ = one_step_codes(
+                stance, candidates, com, comd, min_step_time=args.min_step_time, nb_steps=args.nb_steps,
+                full_search=False, **limits,
+            )  # fmt: skip
+        except ProblemError as exc:
+            if exc.field != "targets":
+                raise
+            raise ProblemError(
+                "--distance, --lateral",
+                [args.distance, args.lateral],
+                "a landing foot overlaps the stance foot (both 0.24 x 0.12 m): step 0.24 m or more ahead "
+                "or back, or 0.12 m or more aside",
+            ) from None
         capturable = int((codes[0] == Code.FEASIBLE_VERDICT.value).sum())
     pushes = pushes_of(args)
     duration = args.duration
@@ -257,9 +268,15 @@ def run(args: argparse.Namespace) -> int:
         )
     else:
         lines.append(f"  came to rest       no: {m['failure'] or 'not within the duration'}")
-    lines.append(
-        f"  lambda applied     {fmt(m['lambda_applied_min'])} .. {fmt(m['lambda_applied_max'])} s^-2"
-    )
+    if len(result.t):
+        lines.append(
+            f"  CoM height         {m['height_min']:.3f} .. {m['height_max']:.3f} m above the support"
+        )
+        lines.append(
+            f"  lambda applied     {fmt(m['lambda_applied_min'])} .. {fmt(m['lambda_applied_max'])} s^-2"
+        )
+    else:
+        lines.append("  controls           none (the run failed at its first cycle)")
     margin = m["cop_margin"]
     if margin is not None:
         lines.append(f"  CoP margin         {max(margin, 0.0) * 1e3:.2f} mm (on the foot in contact)")

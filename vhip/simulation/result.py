@@ -399,6 +399,7 @@ class SimulationResult:
                 {"time": t, "contact_index": i, "cop": np.asarray(cop).tolist()}
                 for t, i, cop in self.touchdowns
             ],
+            "support_switch_times": self.support_switch_times.tolist(),
             "pushes": [{"time": p.time, "delta_velocity": list(p.delta_velocity)} for p in self.pushes],
             "metrics": dict(self.metrics),
         }

@@ -69,7 +69,8 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
             label = "CoP (coloured by support)" if n == 0 else None
         top.plot(*result.cop[sel, :2].T, ".", color=_support_color(int(k)), ms=4, label=label)
     # open and under the CoPs, which end there
-    top.plot(*result.rest_point[:2], "*", mfc="none", mec="k", ms=12, zorder=1.5, label="rest point")
+    rest_label = "rest point" if result.came_to_rest else "rest point (not reached)"
+    top.plot(*result.rest_point[:2], "*", mfc="none", mec="k", ms=12, zorder=1.5, label=rest_label)
     top.set_aspect("equal", adjustable="datalim")
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
