@@ -57,6 +57,14 @@ def test_foothold_map_array_and_figure(tmp_path):
     assert (fmap.codes[:, np.abs(grid.x) < 0.2] == -100).any()
     save_foothold_map(fmap, stance, tmp_path / "map.png")
     assert (tmp_path / "map.png").stat().st_size > 5_000
+    marked = save_foothold_map(
+        fmap, stance, tmp_path / "marked.png", candidates=[target, [0.5, 0.1]], com=[0, 0, 0.8],
+        capture_point=[0.34, 0.0],
+    )  # fmt: skip
+    assert (tmp_path / "marked.png").stat().st_size > 5_000 and marked.endswith("marked.png")
+    for bad in ({"com": "x"}, {"candidates": [None]}, {"capture_point": [np.nan, 0.0]}):
+        with pytest.raises(vhip.RenderError, match=next(iter(bad))):
+            save_foothold_map(fmap, stance, tmp_path / "bad.png", **bad)
 
 
 def test_animation_legend_names_each_item_once(tmp_path, monkeypatch):

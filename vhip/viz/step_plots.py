@@ -18,7 +18,9 @@ import textwrap
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
+from ..exceptions import RenderError
 from ..simulation.result import SimulationResult
 from ..stepping.maps import FootholdMap
 from .animation import animate_run
@@ -156,12 +158,14 @@ def save_foothold_map(
     if not (fmap.min_step_time > 0.0 and fmap.full_search):
         handles.append(Patch(color=image.cmap(0.85), label="capturable in one step"))
     if len(candidates):
-        points = np.array([c.position[:2] for c in candidates])
+        points = np.array([_point(getattr(c, "position", c), "candidates") for c in candidates])
         handles += ax.plot(*points.T, "o", mfc="none", mec="tab:orange", ms=6, label="candidate footholds")
     if com is not None:
-        handles += ax.plot(*np.asarray(com)[:2], "o", color=COLORS["com"], ms=6, label="CoM")
+        handles += ax.plot(*_point(com, "com"), "o", color=COLORS["com"], ms=6, label="CoM")
     if capture_point is not None:
-        handles += ax.plot(*np.asarray(capture_point)[:2], "x", color="k", ms=8, label="capture point (LIP)")
+        handles += ax.plot(
+            *_point(capture_point, "capture_point"), "x", color="k", ms=8, label="capture point (LIP)"
+        )
     if handles:
         ax.legend(handles=handles, fontsize="x-small", loc="upper left")
     ax.set_xlabel("foothold x [m]")
@@ -173,6 +177,17 @@ def save_foothold_map(
     ax.set_title(title if title is not None else default)
     fig.savefig(path, dpi=110)
     return path
+
+
+def _point(value: Any, name: str) -> NDArray[np.float64]:
+    """The horizontal part (x, y) [m] of a point or contact position to mark; RenderError if not one."""
+    try:
+        point = np.asarray(value, dtype=float).reshape(-1)[:2]
+    except (TypeError, ValueError):
+        point = np.empty(0)
+    if point.shape != (2,) or not np.all(np.isfinite(point)):
+        raise RenderError(f"{name}: {value!r:.80} is not a finite point (or a contact) to mark")
+    return point
 
 
 def animate_step_run(
