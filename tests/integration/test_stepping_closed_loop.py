@@ -178,3 +178,16 @@ def test_walk_the_capture_walkgen_staircases(name):
     cycles, plans = row["controller"].cycle_plan_times, row["controller"].plan_times
     assert 0 < len(cycles) <= len(plans)
     assert sum(cycles) == pytest.approx(sum(plans), rel=1e-12)
+
+
+def test_plan_time_histories_keep_the_latest(monkeypatch):
+    """A controller that runs for hours keeps the latest TIMES_KEPT plan times, not all of them."""
+    from vhip.stepping import controller as module
+
+    monkeypatch.setattr(module, "TIMES_KEPT", 3)
+    stance, target, com = study.scenario("B", 0.45)
+    controller = vhip.StepStabilizer(stance, [target], min_step_time=0.3, dt=study.DT, **KW)
+    vhip.simulate(controller, com, [0.9, 0, 0], dt=study.DT, duration=6.0, stop_at_rest=True)
+    assert controller.steps == 1
+    assert len(controller.plan_times) == len(controller.cycle_plan_times) == 3  # of 11 plans
+    assert controller.cycle_plan_times[-1] == controller.plan_times[-1]  # one plan per cycle here

@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections import deque
 from collections.abc import Sequence
 from typing import Any
 
@@ -70,6 +71,9 @@ COP_TOLERANCE = 1e-9
 """Largest distance [m] a planned takeoff CoP may lie outside the stance polygon before it is projected in."""
 TOUCHDOWN_NOW = 1e-9
 """A flat-ground step due within this time [s] lands now (the new stance's controls are returned)."""
+TIMES_KEPT = 100_000
+"""Entries kept in :attr:`StepStabilizer.plan_times` and ``cycle_plan_times`` (the latest ones: a
+controller that runs for hours does not grow without end; 100,000 cycles is 55 min at 30 Hz)."""
 SWING_REFINEMENTS = (2,)
 """Default multiples of N of the finer grids a swing replan tries when the grid of N falls short
 (2N: a binding plan takes about 4x that of N, measured 5.7-7.6 ms at 2N = 20 against 1.5-1.9 ms at
@@ -208,8 +212,12 @@ class StepStabilizer(Controller):
         self.swing_time = 0.0
         self.steps = 0
         self.last_plan: StepPlan | None = None
-        self.plan_times: list[float] = []  # wall time [s] of every step plan (all candidates)
-        self.cycle_plan_times: list[float] = []  # [s] per control cycle that planned: its plans together
+        # wall time [s] of every step plan (all candidates), and per control cycle that planned (its
+        # plans together); the latest TIMES_KEPT of each
+        self.plan_times: deque[float] = deque(maxlen=TIMES_KEPT)
+        self.cycle_plan_times: deque[float] = deque(maxlen=TIMES_KEPT)
+        self._cycle_time = 0.0  # [s] planned so far in this cycle
+        self._cycle_plans = 0
         self._next = 0  # index of the next contact of a sequence
         self._landed = False
         self._warm_omega = 0.0
@@ -260,18 +268,19 @@ class StepStabilizer(Controller):
 
         The wall time of each step plan is appended to :attr:`plan_times`; a cycle may plan
         more than once (a walk's step duration first, a finer swing grid, the other footholds),
-        and :attr:`cycle_plan_times` gets the sum over the cycle, the time a control loop budgets.
+        and :attr:`cycle_plan_times` gets the sum over the cycle, the time a control loop budgets
+        (both keep the latest :data:`TIMES_KEPT`).
 
         Raises:
             StateError: A state that is not two finite 3-vectors, or a CoM below the surface.
             NoStepFound: Neither balance in place nor a step can bring the CoM to rest.
         """
-        first = len(self.plan_times)
+        self._cycle_time, self._cycle_plans = 0.0, 0
         try:
             return self._compute(com, comd)
         finally:
-            if len(self.plan_times) > first:
-                self.cycle_plan_times.append(sum(self.plan_times[first:]))
+            if self._cycle_plans:
+                self.cycle_plan_times.append(self._cycle_time)
 
     def _compute(self, com: ArrayLike, comd: ArrayLike) -> Controls:
         c = check.vector3("com", com)
@@ -439,6 +448,8 @@ class StepStabilizer(Controller):
         self._warm_omega = plan.omega_i if plan.status is StepStatus.FEASIBLE else 0.0
         self.last_plan = plan
         self.plan_times.append(plan.solve_time)
+        self._cycle_time += plan.solve_time
+        self._cycle_plans += 1
         return plan
 
     def _swing(self, com: Any, comd: Any, plan: StepPlan) -> Controls:
@@ -509,4 +520,11 @@ def _refinements(value: Any, nb_steps: int) -> tuple[int, ...]:
     return factors
 
 
-__all__ = ["COP_TOLERANCE", "SWING_REFINEMENTS", "TOUCHDOWN_NOW", "NoStepFound", "StepStabilizer"]
+__all__ = [
+    "COP_TOLERANCE",
+    "SWING_REFINEMENTS",
+    "TIMES_KEPT",
+    "TOUCHDOWN_NOW",
+    "NoStepFound",
+    "StepStabilizer",
+]
