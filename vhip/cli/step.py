@@ -125,28 +125,18 @@ _SCENE_DEFAULTS = {"distance": 0.45, "rise": 0.0, "lateral": 0.0, "speed": 1.2, 
 
 def check_scene(args: argparse.Namespace) -> None:
     """Refuse options that ``--staircase`` or ``--study`` would ignore (ProblemError naming them)."""
-    if args.study:
-        given = [f"--{name}" for name, default in _SCENE_DEFAULTS.items() if getattr(args, name) != default]
-        given += [f"--{name}" for name in _OUTPUTS if getattr(args, name) is not None]
-        given += ["--staircase"] if args.staircase else []
-        if given:
-            raise ProblemError(
-                ", ".join(given),
-                _values(args, given),
-                "not used with --study (it prints the notes' table, for their scenarios)",
-            )
-        return
-    if not args.staircase:
+    if not (args.study or args.staircase):
         return
     given = [f"--{name}" for name, default in _SCENE_DEFAULTS.items() if getattr(args, name) != default]
-    if args.map is not None:
-        given.append("--map")
+    if args.study:
+        given += [f"--{name}" for name in _OUTPUTS if getattr(args, name) is not None]
+        given += ["--staircase"] if args.staircase else []
+        why = "not used with --study (it prints the notes' table, for their scenarios)"
+    else:
+        given += ["--map"] if args.map is not None else []
+        why = "not used with --staircase (its contacts are fixed; a foothold map is of one scenario)"
     if given:
-        raise ProblemError(
-            ", ".join(given),
-            _values(args, given),
-            "not used with --staircase (its contacts are fixed; a foothold map is of one scenario)",
-        )
+        raise ProblemError(", ".join(given), _values(args, given), why)
 
 
 def _values(args: argparse.Namespace, options: list[str]) -> Any:
