@@ -261,3 +261,72 @@ def test_simulations_and_batches_from_four_threads_give_the_serial_results():
         return b.phi.round(12).tobytes(), b.codes.tobytes()
 
     assert _run_threads(batch, [0, 1, 2, 3]) == [batch(0)] * 4
+
+
+CASADI_FROM_THREADS = """
+import threading
+import numpy as np
+import vhip
+from vhip.solvers.ipopt import IpoptBackend
+from vhip.stepping.reference import solve_reference
+
+G = 9.81
+rng = np.random.default_rng(3)
+problems = [
+    vhip.CaptureProblem(0.1 * G, 2.0 * G, 0.8, rng.uniform(0.6, 1.1), rng.uniform(-0.6, 0.6), 2.0, 4.5, n, G)
+    for n in [10 + r % 20 for r in range(150)]
+]
+feet = [vhip.Contact([x, 0.0, 0.0], half_sizes=(0.12, 0.06)) for x in (0.0, 0.45)]
+kw = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G, "nb_steps": 4, "starts": 1}
+
+
+def summary(solution):
+    return (solution.status, None if solution.phi is None else solution.phi.round(8).tobytes())
+
+
+def reference():
+    return round(solve_reference(*feet, [0.0, 0.0, 0.8], [0.9, 0.0, 0.0], **kw).step_time, 8)
+
+
+barrier = threading.Barrier(4)
+threaded = {}
+
+
+def work(k):
+    # the four threads start each solve together, each with a new backend (whatever it builds is built again)
+    for r, p in enumerate(problems):
+        barrier.wait()
+        threaded[(k, r)] = summary(IpoptBackend().solve(p))
+    barrier.wait()
+    threaded[(k, "reference")] = reference()
+
+
+pool = [threading.Thread(target=work, args=(k,)) for k in range(4)]
+for t in pool:
+    t.start()
+for t in pool:
+    t.join()
+serial = [summary(vhip.solve_capture_problem(p, "ipopt")) for p in problems]
+expected = reference()
+assert len(threaded) == 4 * (len(problems) + 1), len(threaded)
+for (k, key), value in threaded.items():
+    assert value == (expected if key == "reference" else serial[key]), (k, key)
+print("same results")
+"""
+
+
+def test_casadi_is_used_from_threads_without_crashing():
+    """CasADi is not thread-safe: building its NLPs from four threads at once crashed the process
+    (three runs out of three before the lock; once in CI in the four-thread test above).
+
+    Run in a child process, so that a crash is a failed test rather than the end of the test run.
+    """
+    pytest.importorskip("casadi")
+    import subprocess
+    import sys
+
+    run = subprocess.run(
+        [sys.executable, "-c", CASADI_FROM_THREADS], capture_output=True, text=True, timeout=600
+    )
+    assert run.returncode == 0, (run.returncode, run.stderr[-2000:])
+    assert run.stdout.strip() == "same results"

@@ -11,16 +11,22 @@ polytope. Bounds are not relaxed (``bound_relax_factor = 0``) so that a
 returned point satisfies them exactly; a solution is reported ``found`` only
 after checking every constraint to :data:`FEASIBILITY_TOLERANCE`.
 
-Thread safety: each thread builds its own NLP objects, and calls into IPOPT
-are serialised by a lock (MUMPS keeps process-wide state and crashes when
-two factorisations run at once).
+Thread safety: every use of CasADi in vhip holds :data:`CASADI_LOCK`.
+CasADi's symbolic expressions share reference-counted nodes without atomic
+counts, so building NLPs from two threads at once corrupts the heap (a probe
+building them from four threads crashed three runs out of three), and IPOPT's
+MUMPS keeps process-wide state. The NLPs are built once per grid size for the
+whole process, under the lock, and solves are serialised by it: threads get
+correct results, not parallel speed.
 """
 
 from __future__ import annotations
 
+import functools
 import threading
 import time
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
@@ -45,7 +51,25 @@ OPTIONS: dict[str, Any] = {
     "ipopt.max_iter": 500,
 }
 
-_IPOPT_LOCK = threading.Lock()
+CASADI_LOCK = threading.RLock()
+"""Held by every build, call and release of a CasADi object in vhip (CasADi is not thread-safe)."""
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def holding_casadi_lock(function: _F) -> _F:
+    """Run ``function`` with :data:`CASADI_LOCK` held (its CasADi locals are released before it returns)."""
+
+    @functools.wraps(function)
+    def locked(*args: Any, **kwargs: Any) -> Any:
+        with CASADI_LOCK:
+            return function(*args, **kwargs)
+
+    return locked  # type: ignore[return-value]
+
+
+_NLPS: dict[int, Any] = {}
+"""The parametric NLP of each grid size N, shared by all threads (built and called under the lock)."""
 
 
 def _build_nlp(nb_steps: int, delta: NDArray[np.float64]) -> Any:
@@ -75,19 +99,17 @@ class IpoptBackend(Backend):
 
     def __init__(self) -> None:
         require("casadi")
-        self._local = threading.local()
 
     def __reduce__(self) -> tuple[Any, ...]:
-        return (IpoptBackend, ())  # the per-thread NLPs are rebuilt where it is loaded
+        return (IpoptBackend, ())  # the NLPs are rebuilt in the process where it is loaded
 
-    def _nlp(self, problem: CaptureProblem) -> Any:
-        cache = getattr(self._local, "nlps", None)
-        if cache is None:
-            cache = self._local.nlps = {}
+    @staticmethod
+    def _nlp(problem: CaptureProblem) -> Any:
+        """The shared NLP for the problem's grid size (call with :data:`CASADI_LOCK` held)."""
         n = problem.nb_steps
-        if n not in cache:
-            cache[n] = _build_nlp(n, np.asarray(problem.delta))
-        return cache[n]
+        if n not in _NLPS:
+            _NLPS[n] = _build_nlp(n, np.asarray(problem.delta))
+        return _NLPS[n]
 
     def solve(
         self, problem: CaptureProblem, warm_start: NDArray[np.float64] | None = None
@@ -108,10 +130,10 @@ class IpoptBackend(Backend):
         ubx = np.maximum(phi_max[1:], lbx)  # rounding can cross a degenerate (single-point) range
         z_f = 0.5 * sum(problem.target_height_range)
         x0 = np.clip(problem.s[1:] ** 2 * problem.gravity / z_f, lbx, ubx)
-        nlp = self._nlp(problem)
         g = problem.gravity
         try:
-            with _IPOPT_LOCK:
+            with CASADI_LOCK:
+                nlp = self._nlp(problem)
                 result = nlp(
                     x0=x0,
                     p=[problem.init_zbar / g, problem.init_zbar_deriv / g],
@@ -121,13 +143,15 @@ class IpoptBackend(Backend):
                     ubg=np.concatenate((hi[1:n], [0.0])),
                 )
                 stats = nlp.stats()
+                x_opt = np.array(result["x"], dtype=float).reshape(-1)
+                del result  # CasADi objects are released under the lock too
         except RuntimeError as exc:  # CasADi reports bad data or evaluation errors this way
             message = f"IPOPT: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
             return CaptureSolution(
                 problem, SolutionStatus.SOLVER_FAILURE, message, self.name, None, time.perf_counter() - start
             )
         elapsed = time.perf_counter() - start
-        phi = np.concatenate(([0.0], np.asarray(result["x"]).reshape(-1)))
+        phi = np.concatenate(([0.0], x_opt))
         ipopt_status = str(stats.get("return_status", "unknown"))
         iterations = int(stats.get("iter_count", 0))
         violation = problem.constraint_violation(phi)
@@ -146,4 +170,4 @@ class IpoptBackend(Backend):
         return CaptureSolution(problem, status, message, self.name, None, elapsed, iterations)
 
 
-__all__ = ["FEASIBILITY_TOLERANCE", "IpoptBackend"]
+__all__ = ["CASADI_LOCK", "FEASIBILITY_TOLERANCE", "IpoptBackend", "holding_casadi_lock"]

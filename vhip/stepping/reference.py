@@ -12,7 +12,9 @@ profiles. IPOPT is local: the best of the starts is a lower bound of the
 latest step time and an upper bound of the minimum cost.
 
 This is a second transcription of the equations (as :mod:`vhip.solvers.ipopt`
-is for Problem 2), kept independent on purpose.
+is for Problem 2), kept independent on purpose. Thread-safe: it holds
+:data:`vhip.solvers.ipopt.CASADI_LOCK` (CasADi is not), so calls from several
+threads run one at a time.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from numpy.typing import ArrayLike
 from .._optional import require
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
+from ..solvers.ipopt import holding_casadi_lock
 
 OPTIONS: dict[str, Any] = {
     "print_time": False,
@@ -66,6 +69,7 @@ def _data(stance: Contact, target: Contact, com: ArrayLike, comd: ArrayLike) -> 
     return {"A": A, "b": b, "c": c[:2] - rf[:2], "v": v[:2], "zbar": zbar, "zbar_d": zbar_d, "dh": dh}
 
 
+@holding_casadi_lock
 def solve_reference(
     stance: Contact,
     target: Contact,
