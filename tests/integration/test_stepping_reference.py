@@ -26,6 +26,10 @@ LATEST = [
     ("B d=0.30", foot(0.0), foot(0.30), [0, 0, 0.8], [0.8, 0, 0]),
     ("A d=0.45", foot(0.35), foot(0.80), [0, 0, 0.8], [2.4, 0, 0]),
     ("B up 0.15", foot(0.0), foot(0.30, 0.15), [0, 0, 0.8], [0.8, 0, 0]),
+    # down a step the search was 3.4% and 2.1% short of IPOPT (no pattern refinement there): 0.1996 s
+    # against 0.2065 s, 0.2986 s against 0.3050 s, which put the limits at 0.78 / 0.70 m/s instead of 0.79 / 0.71
+    ("B down 0.15, 0.79", foot(0.0), foot(0.30, -0.15), [0, 0, 0.8], [0.79, 0, 0]),
+    ("B down 0.15, 0.71", foot(0.0), foot(0.30, -0.15), [0, 0, 0.8], [0.71, 0, 0]),
 ]
 
 
@@ -35,6 +39,31 @@ def test_latest_step_time_within_one_percent(label, stance, target, com, comd):
     ref = solve_reference(stance, target, com, comd, objective="latest", starts=3, **KW)
     assert ref.found
     assert latest[0, 0] >= 0.99 * ref.value, (latest[0, 0], ref.value)
+
+
+#: the three cells of the notes' table (T >= 0.2 / 0.3 s) one hundredth above the search's limit
+NOTES_CELLS = [
+    ("A d=0.30 T=0.2 at 2.23", foot(0.35), foot(0.65), [2.23, 0, 0], 0.2),
+    ("A d=0.30 T=0.3 at 2.11", foot(0.35), foot(0.65), [2.11, 0, 0], 0.3),
+    ("A d=0.45 T=0.2 at 2.48", foot(0.35), foot(0.80), [2.48, 0, 0], 0.2),
+]
+
+
+@pytest.mark.parametrize(
+    ("label", "stance", "target", "comd", "step_time"), NOTES_CELLS, ids=[c[0] for c in NOTES_CELLS]
+)
+def test_notes_cells_above_the_limit_are_below_their_swing_time_for_ipopt_too(
+    label, stance, target, comd, step_time
+):
+    """The notes' IPOPT (a probe, tolerances unknown) put these limits 0.01 m/s higher; a strict multi-start
+    IPOPT (tolerances 1e-12) finds the search's latest step, within 1e-6 s, and it is short of T."""
+    com = [0, 0, 0.8]
+    _, latest = one_step_codes(stance, [target], com, comd, min_step_time=1e-3, **KW)
+    ref = solve_reference(stance, target, com, comd, objective="latest", starts=3, **KW)
+    assert ref.found
+    assert latest[0, 0] == pytest.approx(ref.value, abs=1e-6)
+    assert ref.value < step_time - 1e-4 and latest[0, 0] < step_time - 1e-4
+    assert not vhip.one_step_capturable(stance, target, com, comd, min_step_time=step_time, **KW)
 
 
 COST = [

@@ -127,9 +127,15 @@ class Sweep:
 
 
 def sweep(
-    name: str, distance: float, min_step_time: float, grid: np.ndarray, rise: float = 0.0, show: bool = False
+    name: str,
+    distance: float,
+    min_step_time: float,
+    grid: np.ndarray,
+    rise: float = 0.0,
+    show: bool | None = False,
 ) -> Sweep:
-    """Closed loops at every speed of ``grid`` and the first-cycle verdicts."""
+    """Closed loops at every speed of ``grid`` and the first-cycle verdicts (``show``: a progress bar;
+    None: on a terminal, or as ``VHIP_PROGRESS`` says)."""
     verdict = verdicts(name, distance, min_step_time, grid, rise)
     rested = np.zeros(len(grid), bool)
     margin = math.inf
@@ -172,9 +178,10 @@ def lipm_limit(name: str, distance: float, min_step_time: float, half_length: fl
 
 
 def table(
-    step_times: Iterable[float] = STEP_TIMES, closed_loop: bool = True, show: bool = False
+    step_times: Iterable[float] = STEP_TIMES, closed_loop: bool = True, show: bool | None = False
 ) -> list[dict]:
-    """The notes' table: first-cycle verdict, closed loop and LIPM limits per scenario, distance and T."""
+    """The notes' table: first-cycle verdict, closed loop and LIPM limits per scenario, distance and T
+    (``show`` as in :func:`sweep`)."""
     rows = []
     cases = [(name, d) for name in ("B", "A") for d in DISTANCES]
     for name, d in progress(cases, desc="stepping limits", enabled=show):
@@ -404,18 +411,24 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
 
 def main(argv: list[str] | None = None) -> None:  # pragma: no cover - a study, run by hand
     """``python -m vhip.analysis.stepping [--bench]``: the tables of docs/notes/stepping.md (or timings)."""
-    import sys
+    import argparse
 
-    args = sys.argv[1:] if argv is None else argv
-    if "--bench" in args:
+    parser = argparse.ArgumentParser(
+        prog="python -m vhip.analysis.stepping",
+        description="The stepping tables of docs/notes/stepping.md: limits, closed-loop sweeps and "
+        "staircases (about 2 min), or with --bench the timings (run it alone on the machine).",
+    )
+    parser.add_argument("--bench", action="store_true", help="time the kernels instead (a few minutes)")
+    args = parser.parse_args(argv)
+    if args.bench:
         for key, value in benchmark().items():
             print(f"{key:45s} {value:12.1f}")
         return
-    rows = table(show=True)
+    rows = table(show=None)
     print(format_table(rows))
     for name, d, T in (("B", 0.45, 0.0), ("A", 0.30, 0.0), ("B", 0.45, 0.3)):
         lo, hi = (0.3, 2.0) if name == "B" else (0.5, 2.9)
-        result = sweep(name, d, T, speeds(lo, hi), show=True)
+        result = sweep(name, d, T, speeds(lo, hi), show=None)
         print(
             f"sweep {name} d={d} T={T}: {len(result.grid)} runs, mismatches {result.mismatches.tolist()}, "
             f"closed loop {result.closed_loop_limit}, verdict {result.verdict_limit}, "

@@ -45,7 +45,7 @@ from ..solvers.dedicated.kernel import check_rows, optimize_rows, workspace
 from .bound import rejects
 from .core import alpha_rows, beta_range, prepare_rows, state_of
 from .model import MAX_VERTICES
-from .timing import latest_step, latest_step_from, root_between, switch_time
+from .timing import latest_step, latest_step_from, root_between, switch_interval, switch_time
 from .verdict import FLAT_TOLERANCE, SWING_TIME_TOO_LONG, alpha_search, hull_omega_range
 
 ALPHA_SCAN = 12
@@ -147,6 +147,11 @@ def _blend_time(tau, phi_a, phi_b, st, rows, nv, lim, grid, lo, hi, work):
     extreme_points(lo, hi, work[3], work[4])
     zg = st[4] / g
     zdg = st[5] / g
+    h_soft = boundedness_residual_scaled(work[3], delta, zg, zdg)
+    h_stiff = boundedness_residual_scaled(work[4], delta, zg, zdg)
+    b_lo, b_hi = switch_interval(b_lo, b_hi, st[6], g, h_soft, h_stiff)  # the lowest beta with a profile
+    if b_lo > b_hi:
+        return -1.0, 0.0
     target = -st[6] * b_lo / g
     if boundedness_residual_scaled(blend, delta, zg, zdg) < target:
         root_between(work[3], blend, delta, zg, zdg, target, work[2])
@@ -356,13 +361,16 @@ def plan_pair(
         best = np.empty(n + 1)
         range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
         t_max = -1.0
+        beta_max = 0.0
         if warm_omega > 0.0:  # the previous cycle's latest step, refined: usually enough
-            t_max, _, _ = latest_step_from(rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best)
+            t_max, _, beta_max = latest_step_from(
+                rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best
+            )
         if t_max < min_step_time:
             rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
             if rejected:
                 return _fail(SWING_TIME_TOO_LONG, bound)
-            t_max, _, _ = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best, math.inf)
+            t_max, _, beta_max = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best, math.inf)
         if t_max < min_step_time:
             return _fail(SWING_TIME_TOO_LONG, t_max)
         work = np.empty((5, n + 1))
@@ -389,11 +397,9 @@ def plan_pair(
         else:
             for i in range(n + 1):
                 final[i] = best[i]
-            omega_t = math.sqrt(best[n])
-            beta, _ = beta_range(rows, nv, cx, cy, vx, vy, omega_t)
-            if dh < 0.0:
-                # the step-down search may have used a larger beta: recover it from h = -dh beta / g
-                beta = -g * boundedness_residual_scaled(best, delta, zbar / g, zbar_d / g) / dh
+            # the search's beta (the lowest the stance rows allow, or higher on a step where h needs it)
+            b_lo_t, b_hi_t = beta_range(rows, nv, cx, cy, vx, vy, math.sqrt(best[n]))
+            beta = min(max(beta_max, b_lo_t), b_hi_t)
         for i in range(n + 1):
             phi[i] = final[i]
         for j in range(n):
