@@ -67,7 +67,7 @@ def test_swing_refinements_reach_the_first_cycle_limit(capsys):
 
 def test_grid_of_candidates(capsys):
     assert main(["step", "--speed", "1.0", "--grid", "3", "3", "--lateral", "0.1"]) == 0
-    assert "9 candidate(s)" in capsys.readouterr().out
+    assert "9 candidates," in capsys.readouterr().out
 
 
 def test_staircase_is_walked_with_the_default_duration_and_refuses_scene_options(capsys):

@@ -27,7 +27,8 @@ LATEST = [
     ("A d=0.45", foot(0.35), foot(0.80), [0, 0, 0.8], [2.4, 0, 0]),
     ("B up 0.15", foot(0.0), foot(0.30, 0.15), [0, 0, 0.8], [0.8, 0, 0]),
     # down a step the search was 3.4% and 2.1% short of IPOPT (no pattern refinement there): 0.1996 s
-    # against 0.2065 s, 0.2986 s against 0.3050 s, which put the limits at 0.78 / 0.70 m/s instead of 0.79 / 0.71
+    # against 0.2065 s, 0.2986 s against 0.3050 s, which put the limits at 0.78 / 0.70 m/s instead of
+    # 0.79 / 0.71
     ("B down 0.15, 0.79", foot(0.0), foot(0.30, -0.15), [0, 0, 0.8], [0.79, 0, 0]),
     ("B down 0.15, 0.71", foot(0.0), foot(0.30, -0.15), [0, 0, 0.8], [0.71, 0, 0]),
 ]

@@ -238,7 +238,7 @@ def run(args: argparse.Namespace) -> int:
     m = result.metrics
     lines = [
         f"vhip step: {'staircase ' + args.staircase if walk else 'scenario ' + args.scenario}, "
-        f"{len(candidates)} candidate(s), min step time {args.min_step_time:g} s, dt {args.dt:g} s",
+        f"{_count(len(candidates), 'candidate')}, min step time {args.min_step_time:g} s, dt {args.dt:g} s",
         "  initial velocity   (" + ", ".join(f"{x:.2f}" for x in comd) + ") m/s",
     ]
     if not walk:

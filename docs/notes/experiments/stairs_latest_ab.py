@@ -24,7 +24,7 @@ import vhip
 from vhip.stepping.timing import latest_step
 
 sys.path.insert(0, str(Path(vhip.__file__).resolve().parents[1] / "docs" / "notes" / "experiments"))
-from near_limit_probe import kernel_inputs  # noqa: E402  (the checkout's own copy)
+from near_limit_probe import kernel_inputs  # the checkout's own copy
 
 STEP_TIME = 0.3
 CASES = (
