@@ -25,7 +25,7 @@ require_modules(KINEMATIC)
 from vhip.humanoid import command, stepping_demo  # noqa: E402
 from vhip.humanoid.ik import FREE_SOLE, STANCE_SOLE  # noqa: E402
 
-#: Simulated time of the short run [s]: the touchdown (0.27 s) and the rear foot's lift-off after it.
+#: Simulated time of the short run [s]: the touchdown (0.25 s) and the rear foot's lift-off after it.
 SHORT = 0.66
 
 
@@ -39,11 +39,14 @@ def test_one_step_onto_the_landing_contact(short_run):
     trajectory, metrics, _robot = short_run
     assert metrics["steps"] == 1
     assert metrics["liftoff_time"] == pytest.approx(0.0)  # too fast to stop in place: steps at once
-    assert metrics["touchdown_time"] == pytest.approx(0.27)  # min step time 0.25 s, whole cycles
+    assert metrics["touchdown_time"] == pytest.approx(0.25)  # at the min step time, within a cycle
     switches = np.flatnonzero(np.diff(trajectory.support))
     assert len(switches) == 1
     assert trajectory.t[switches[0]] == pytest.approx(metrics["touchdown_time"])
     assert 0.9 < metrics["initial_speed"] < 1.2
+    # every plan keeps the CoM within the legs' reach (the contacts are at z = 0)
+    assert 0.85 < metrics["max_height"] < 0.92
+    assert trajectory.com_ref[:, 2].max() <= metrics["max_height"]
 
 
 def test_landing_sole_ends_on_the_landing_contact(short_run):
@@ -112,7 +115,7 @@ def test_command_writes_video_html_and_json(tmp_path, capsys):
     text = html.read_text(encoding="utf-8")
     assert "<canvas" in text and "__DATA__" not in text
     saved = json.loads(js.read_text(encoding="utf-8"))
-    assert saved["steps"] == 1 and saved["touchdown_time"] == pytest.approx(0.27)
+    assert saved["steps"] == 1 and saved["touchdown_time"] == pytest.approx(0.25)
 
 
 def test_frame_without_mujoco_gl_in_the_environment(tmp_path):

@@ -45,6 +45,8 @@ def test_step_too_fast_exits_1(capsys):
         ["step", "--fps", "1e6"],
         ["step", "--json", ""],
         ["step", "--distance", "0.1"],  # the feet would overlap: named as --distance
+        ["step", "--max-height", "0.5"],  # below the rest height 0.8 m
+        ["step", "--min-height", "0.9"],
     ],
 )
 def test_bad_options_exit_2(argv, capsys):
@@ -63,6 +65,18 @@ def test_swing_refinements_reach_the_first_cycle_limit(capsys):
     assert "came to rest       yes" in capsys.readouterr().out
     assert main([*argv, "--swing-refinements"]) == 1
     assert "came to rest       no" in capsys.readouterr().out
+
+
+def test_max_height_bounds_the_step(capsys):
+    """Pushed back with the only foothold ahead: unbounded it rises to 1.76 m; with --max-height 1.2 it
+    says that every plan goes higher, and by how much."""
+    assert main(["step", "--speed", "-0.5"]) == 0
+    assert "0.800 .. 1.763 m above the support" in capsys.readouterr().out
+    assert main(["step", "--speed", "-0.5", "--max-height", "1.2"]) == 1
+    out = capsys.readouterr().out
+    assert "(height_limit)" in out and "above max_height 1.2 m" in out
+    assert main(["step", "--speed", "1.0", "--max-height", "0.9"]) == 0
+    assert "came to rest       yes" in capsys.readouterr().out
 
 
 def test_grid_of_candidates(capsys):

@@ -82,6 +82,19 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="multiples of N of the finer grids a swing replan tries when none on the grid of N lands late "
         "enough (default: StepStabilizer's, 2; the option alone: none)",
     )
+    ctl.add_argument(
+        "--max-height",
+        type=number(0.8, 100.0),
+        default=None,
+        help="highest CoM height above the contact in use [m], in place and along every step plan "
+        "(default: none; at least the rest height, 0.8 m)",
+    )
+    ctl.add_argument(
+        "--min-height",
+        type=number(0.0, 0.8),
+        default=None,
+        help="lowest CoM height above the contact in use [m] (default: none; at most the rest height)",
+    )
     ctl.add_argument("--dt", type=number(0.0, 1.0, strict=True), default=0.03, help="control period [s]")
     ctl.add_argument(
         "--duration",
@@ -212,7 +225,8 @@ def run(args: argparse.Namespace) -> int:
     limits = _limits()
     controller = StepStabilizer(
         stance, candidates, min_step_time=args.min_step_time, dt=args.dt, nb_steps=args.nb_steps,
-        criterion=args.criterion, sequence=walk, swing_refinements=args.swing_refinements, **limits,
+        criterion=args.criterion, sequence=walk, swing_refinements=args.swing_refinements,
+        max_height=args.max_height, min_height=args.min_height, **limits,
     )  # fmt: skip
     if not walk:
         try:

@@ -36,8 +36,9 @@ from ..simulation import SimulationResult, simulate
 from ..stepping import StepStabilizer
 from .errors import HumanoidError
 from .ik import FREE_SOLE, STANCE_SOLE, IKTasks
-from .kinematic import CONTROL_PERIOD, IK_SUBSTEPS, HumanoidTrajectory, sole_errors
+from .kinematic import CONTROL_PERIOD, IK_SUBSTEPS, ONE_FOOT_LEAN, HumanoidTrajectory, sole_errors
 from .kinematic_run import prepare_demo, save_outputs
+from .physics.stance import one_foot_reach
 from .robot import SOLE_HALF_SIZES, Robot, load_robot
 from .scenario import FREE_FOOT_HEIGHT, FREE_FOOT_OFFSET, free_sole_target, solve_pose
 
@@ -55,7 +56,7 @@ LIFT_TIME = 0.3
 STEP_DURATION = 3.0
 #: Rest CoM height above the contacts [m]: below the push demo's 0.8 m, since the one-step plan
 #: raises the CoM by about 0.1 m during the swing (0.85 m here; from 0.8 m it would leave the
-#: legs' reach, and :class:`~vhip.stepping.StepStabilizer` has no height bound).
+#: legs' reach, which the controller's ``max_height`` then refuses).
 STEP_TARGET_HEIGHT = 0.75
 #: Stiffness bounds of the stepping controller [s^-2]: 0.1 g and 2 g (as ``vhip step``).
 LAMBDA_BOUNDS = (0.1 * 9.81, 2.0 * 9.81)
@@ -120,16 +121,20 @@ def step_scene(
 
 
 def plan_run(
-    scene: StepScene, duration: float, target_height: float = STEP_TARGET_HEIGHT
+    scene: StepScene,
+    duration: float,
+    target_height: float = STEP_TARGET_HEIGHT,
+    max_height: float | None = None,
 ) -> tuple[SimulationResult, StepStabilizer]:
-    """The point-mass run of the stepping controller (control period :data:`CONTROL_PERIOD` [s]).
+    """The point-mass run of the stepping controller (control period :data:`CONTROL_PERIOD` [s]);
+    ``max_height`` [m]: its CoM height limit (the legs' reach in :func:`track_step`).
 
     Raises:
         HumanoidError: The controller failed (no capture in place and no step).
     """
     controller = StepStabilizer(
         scene.stance, [scene.landing], target_height, *LAMBDA_BOUNDS,
-        min_step_time=MIN_STEP_TIME, dt=CONTROL_PERIOD,
+        min_step_time=MIN_STEP_TIME, dt=CONTROL_PERIOD, max_height=max_height,
     )  # fmt: skip
     result = simulate(controller, scene.com, scene.comd, dt=CONTROL_PERIOD, duration=duration)
     if result.failure is not None:
@@ -253,7 +258,8 @@ def track_step(
         require(module)
     robot = load_robot()
     scene, tasks = step_scene(robot, speed, target_height)
-    result, controller = plan_run(scene, duration, target_height)
+    reach = one_foot_reach(robot, ONE_FOOT_LEAN)  # every plan keeps the CoM within the legs' reach
+    result, controller = plan_run(scene, duration, target_height, max_height=reach)
     steps = controller.steps  # before foot_plan replays the controller
     plan = foot_plan(scene, controller, result)
     trajectory, sole, swing_sole, velocity_ratio, ik_times = follow(
@@ -274,6 +280,7 @@ def track_step(
         "stance_position": scene.stance.position.tolist(),
         "landing_position": scene.landing.position.tolist(),
         "min_step_time": MIN_STEP_TIME,
+        "max_height": reach,
         "steps": steps,
         "liftoff_time": plan.liftoff,
         "touchdown_time": plan.touchdown,
@@ -441,6 +448,7 @@ def format_step_metrics(m: dict[str, Any]) -> str:
         f"  steps taken        {m['steps']} (lift-off {m['liftoff_time']:.2f} s, "
         f"touchdown {m['touchdown_time']:.2f} s)",
         f"  came to rest       {rest}",
+        f"  CoM height limit   {m['max_height']:.3f} m above the support in every plan (the legs' reach)",
         f"  CoM tracking       RMS {m['com_error_rms'] * 1e3:.3f} mm, max {m['com_error_max'] * 1e3:.3f} mm",
         f"  stance sole        position {m['stance_sole_position_error_max'] * 1e3:.3f} mm, "
         f"orientation {m['stance_sole_orientation_error_max'] * 1e3:.3f} mrad (max)",

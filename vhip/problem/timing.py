@@ -49,6 +49,35 @@ def switch_times_into(phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, out: 
 
 
 @jit
+def segment_height_range(
+    zbar: float, zbar_deriv: float, lambda_: float, gravity: float, duration: float
+) -> tuple[float, float, float, float]:
+    r"""Lowest and highest :math:`\bar{z}` [m] over ``duration`` [s] of constant stiffness, and the end state.
+
+    :math:`\ddot{\bar{z}} = \lambda \bar{z} - g` (:func:`vhip.model.pendulum.vertical_step`): with
+    :math:`u = \bar{z} - g / \lambda` and :math:`\omega = \sqrt{\lambda}`,
+    :math:`u(t) = u_0 \cosh(\omega t) + (\dot{u}_0 / \omega) \sinh(\omega t)`, whose only
+    extremum is at :math:`\tanh(\omega \tau) = -\dot{u}_0 / (\omega u_0)`.
+
+    Returns:
+        ``(low, high, zbar_end, zbar_deriv_end)`` [m, m, m, m/s].
+    """
+    root = math.sqrt(lambda_)
+    low = high = zbar
+    offset = zbar - gravity / lambda_
+    if offset != 0.0:
+        ratio = -zbar_deriv / (offset * root)
+        if -1.0 < ratio < 1.0:
+            tau = math.atanh(ratio) / root
+            if 0.0 < tau < duration:
+                peak, _ = vertical_step(zbar, zbar_deriv, lambda_, gravity, tau)
+                low = min(low, peak)
+                high = max(high, peak)
+    z_end, v_end = vertical_step(zbar, zbar_deriv, lambda_, gravity, duration)
+    return min(low, z_end), max(high, z_end), z_end, v_end
+
+
+@jit
 def plan_height_range(
     phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, zbar: float, zbar_deriv: float, gravity: float
 ) -> tuple[float, float]:
@@ -65,21 +94,11 @@ def plan_height_range(
     low = high = z
     for k in range(1, n):
         j = n - k
-        lam = lambdas[j]
-        root = math.sqrt(lam)
-        duration = segment_duration(phi, lambdas, s, j)
-        offset = z - gravity / lam
-        if offset != 0.0:
-            ratio = -v / (offset * root)
-            if -1.0 < ratio < 1.0:
-                tau = math.atanh(ratio) / root
-                if 0.0 < tau < duration:
-                    peak, _ = vertical_step(z, v, lam, gravity, tau)
-                    low = min(low, peak)
-                    high = max(high, peak)
-        z, v = vertical_step(z, v, lam, gravity, duration)
-        low = min(low, z)
-        high = max(high, z)
+        seg_low, seg_high, z, v = segment_height_range(
+            z, v, lambdas[j], gravity, segment_duration(phi, lambdas, s, j)
+        )
+        low = min(low, seg_low)
+        high = max(high, seg_high)
     final = gravity / lambdas[0]  # the LIPM tail converges monotonically to z_f
     return min(low, final), max(high, final)
 
@@ -96,4 +115,4 @@ def _warmup() -> None:
     plan_height_range(phi, lambdas, np.ascontiguousarray(s), 0.8, 0.1, 9.81)
 
 
-__all__ = ["plan_height_range", "segment_duration", "switch_times_into"]
+__all__ = ["plan_height_range", "segment_duration", "segment_height_range", "switch_times_into"]

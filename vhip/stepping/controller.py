@@ -63,6 +63,7 @@ from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
 from ..problem.boundedness import MAX_NB_STEPS
 from .capturable import StepSetup, codes_for, landing_pairs, setup
+from .heights import height_limits
 from .model import OVERLAP_TOLERANCE, check_stance, horizontal_vertices, polygons_overlap
 from .plan import CRITERIA, StepPlan, StepStatus, candidate_contacts, plan_pairs
 from .verdict import FLAT_TOLERANCE
@@ -128,6 +129,12 @@ class StepStabilizer(Controller):
             :data:`~vhip.problem.boundedness.MAX_NB_STEPS`. The decision to step is
             always taken on the grid of N, so the controller steps only where the verdict
             (:func:`vhip.stepping.one_step_capturable` with ``nb_steps``) says it can.
+        max_height, min_height: CoM height limits [m] above the contact in use (None: none):
+            the in-place stabilizers' (:class:`vhip.control.Stabilizer3D`), and every step plan
+            is checked against them along its whole course, touchdown and rest included
+            (:func:`vhip.stepping.plan_step`). A check of the plans found, not a constraint of the
+            search: the controller may then find no step where the verdict sees one
+            (:class:`NoStepFound` with status ``height_limit``).
 
     Raises:
         ProblemError: A bad parameter (naming it): candidates that are not
@@ -154,9 +161,12 @@ class StepStabilizer(Controller):
         lookahead: bool = True,
         step_duration: float = 0.6,
         swing_refinements: Sequence[int] | None = None,
+        max_height: float | None = None,
+        min_height: float | None = None,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
+        self._heights = height_limits(self._data, self.initial_contact, min_height, max_height)
         self.dt = check.positive("dt", dt, unit="s")
         self.criterion = check.choice("criterion", criterion, CRITERIA)
         self.sequence = check.boolean("sequence", sequence)
@@ -188,6 +198,8 @@ class StepStabilizer(Controller):
             cop_gain=cop_gain,
             rest_tolerance=rest_tolerance,
             mass=mass,
+            max_height=None if self._heights is None else _finite(self._heights[1]),
+            min_height=None if self._heights is None else _finite(self._heights[0]),
         )
         self._stabilizers: dict[int, Stabilizer3D] = {}
         self._pairs: dict[tuple[int, ...], Any] = {}
@@ -200,6 +212,8 @@ class StepStabilizer(Controller):
             lambda_max=first.lambda_max,
             target_height_range=first.target_height_range,
             mass=first.mass,
+            max_height=first.limits.max_height,
+            min_height=first.limits.min_height,
         )
         self.reset()
 
@@ -442,7 +456,7 @@ class StepStabilizer(Controller):
         warm = self._warm_omega if len(footholds) == 1 and footholds[0] is self.target else 0.0
         plan = plan_pairs(
             self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True,
-            warm_omega=warm,
+            warm_omega=warm, heights=self._heights,
         )  # fmt: skip
         # a binding swing-time limit: the next cycle refines the latest step from this omega_i
         self._warm_omega = plan.omega_i if plan.status is StepStatus.FEASIBLE else 0.0
@@ -498,6 +512,10 @@ class StepStabilizer(Controller):
             f"StepStabilizer(stance={self.stance.position.tolist()}, candidates={len(self.candidates)}, "
             f"min_step_time={self.min_step_time!r}, sequence={self.sequence})"
         )
+
+
+def _finite(value: float) -> float | None:
+    return value if math.isfinite(value) else None
 
 
 def _refinements(value: Any, nb_steps: int) -> tuple[int, ...]:

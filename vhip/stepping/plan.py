@@ -16,6 +16,15 @@ early) is met exactly by another profile when one exists (status
 ``feasible``: its cost is an upper bound of the optimum); otherwise the plan
 says so (``swing_time_too_long``). No exception is raised when no foothold
 works: the plan has ``found=False`` and a status saying why.
+
+CoM height limits (``max_height`` / ``min_height``, as
+:class:`vhip.control.Stabilizer3D` has): each candidate's plan is checked
+exactly (:func:`vhip.stepping.heights.step_height_range`: the CoM height above
+the stance plane until touchdown, above the landing plane after it, until
+rest), and a plan that leaves the limits is not chosen (its status
+``height_limit``). This is a check of the plan found, not a constraint of the
+search: the verdicts and maps do not know the limits, and a foothold whose
+cost-optimal plan rises too high is refused even if another profile would not.
 """
 
 from __future__ import annotations
@@ -38,8 +47,10 @@ from ..model.contact import Contact
 from ..model.pendulum import integrate, lip_capture_point
 from ..problem.solution import CaptureSolution
 from ..problem.status import STATUS_OF_CODE, Code, SolutionStatus
+from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
 from ..solvers.dedicated.kernel import MAX_ITERATIONS
 from .capturable import StepSetup, landing_pairs, setup
+from .heights import height_excess, height_limits, step_height_range
 from .model import check_stance, horizontal_vertices
 from .plan_kernel import StepKernelResult, plan_pair
 from .verdict import SWING_TIME_TOO_LONG
@@ -61,6 +72,8 @@ class StepStatus(str, enum.Enum):
     """No foothold: plans exist, but every one lands before the minimum swing time."""
     BELOW_SURFACE = "below_surface"
     """No plan: the CoM is not above the stance surface."""
+    HEIGHT_LIMIT = "height_limit"
+    """No foothold: plans exist, but each takes the CoM above ``max_height`` (or below ``min_height``)."""
 
     @property
     def found(self) -> bool:
@@ -176,6 +189,29 @@ class StepPlan:
             "support": support,
         }
 
+    def height_range(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, float]:
+        """Lowest and highest CoM height [m] of the plan from this state: above the stance plane until
+        touchdown, above the landing contact's plane after it, until rest (exact, Eq. (7)).
+
+        Raises:
+            PlanError: No plan.
+            StateError: A CoM state that is not two finite 3-vectors.
+        """
+        if not self.found or self.solution is None:
+            raise PlanError(f"no step plan to follow (status {self.status.value})")
+        return _plan_heights(self, check.vector3("com", com), check.vector3("comd", comd))
+
+
+def _plan_heights(plan: StepPlan, com: NDArray[np.float64], comd: NDArray[np.float64]) -> tuple[float, float]:
+    assert plan.solution is not None and plan.contact is not None and plan.stance is not None
+    sol = plan.solution
+    assert sol.phi is not None and sol.lambdas is not None
+    return step_height_range(
+        com, comd, sol.phi, sol.lambdas, np.ascontiguousarray(sol.problem.s), plan.step_time,
+        np.asarray(plan.cop_takeoff, float), plan.stance.normal, np.asarray(plan.cop_landing, float),
+        plan.contact.normal, sol.problem.gravity,
+    )  # fmt: skip
+
 
 def candidate_contacts(candidates: Any) -> list[Contact]:
     """Candidate footholds as a list: Contacts, or a :class:`vhip.stepping.maps.FootholdGrid`."""
@@ -205,6 +241,8 @@ def plan_step(
     gravity: float = DEFAULT_GRAVITY,
     criterion: str = "cost",
     max_iterations: int = MAX_ITERATIONS,
+    max_height: float | None = None,
+    min_height: float | None = None,
 ) -> StepPlan:
     """Choose a foothold among ``candidates`` and plan one step to it (module docstring).
 
@@ -219,6 +257,9 @@ def plan_step(
         gravity: :math:`g` [m s^-2].
         criterion: ``"cost"``, ``"latest"`` or ``"nearest"`` (module docstring).
         max_iterations: Newton iteration cap of each solve.
+        max_height, min_height: CoM height limits [m] above the contact in use along the plan
+            (None: none; module docstring). ``max_height`` must be at least ``target_height``,
+            ``min_height`` at most.
 
     Returns:
         A :class:`StepPlan`; ``found=False`` with a status when no foothold works.
@@ -237,7 +278,8 @@ def plan_step(
     pairs = landing_pairs(stance, contacts, "candidates")
     c = check.vector3("com", com)
     v = check.vector3("comd", comd)
-    return plan_pairs(stance, contacts, pairs, c, v, data, criterion, iters)
+    heights = height_limits(data, stance, min_height, max_height)
+    return plan_pairs(stance, contacts, pairs, c, v, data, criterion, iters, heights=heights)
 
 
 def plan_pairs(
@@ -251,11 +293,13 @@ def plan_pairs(
     max_iterations: int = MAX_ITERATIONS,
     latest_when_binding: bool = False,
     warm_omega: float = 0.0,
+    heights: tuple[float, float] | None = None,
 ) -> StepPlan:
     """:func:`plan_step` on validated data (the controller's entry point).
 
     ``latest_when_binding``: with a binding swing-time limit, follow the latest-step profile (most margin);
-    ``warm_omega``: start that search from this omega_i [s^-1] (0: a full search).
+    ``warm_omega``: start that search from this omega_i [s^-1] (0: a full search);
+    ``heights``: validated ``(min_height, max_height)`` [m] (:func:`height_limits`), or None.
     """
     ensure_compiled("stepping")
     start = time.perf_counter()
@@ -266,6 +310,7 @@ def plan_pairs(
     statuses: list[str] = []
     best_latest = -1.0
     seen_swing = False
+    too_high: tuple[float, float, int] | None = None  # (excess [m], the plan's range's worse end, index)
     for k in range(len(pairs)):
         out = np.empty(2 * n + 1)
         res = StepKernelResult._make(
@@ -298,6 +343,13 @@ def plan_pairs(
         if res.code == Code.STATE_NOT_FINITE:
             raise StateError("com", com.tolist(), "must be finite")
         if res.code in (Code.OPTIMAL, Code.FEASIBLE):
+            if heights is not None:
+                excess, worst = height_excess(com, comd, out, res, stance, contacts[k], limits, heights)
+                if excess > HEIGHT_TOLERANCE:
+                    statuses.append(StepStatus.HEIGHT_LIMIT.value)
+                    if too_high is None or excess < too_high[0]:
+                        too_high = (excess, worst, k)
+                    continue
             statuses.append(
                 StepStatus.OPTIMAL.value if res.code == Code.OPTIMAL else StepStatus.FEASIBLE.value
             )
@@ -312,6 +364,18 @@ def plan_pairs(
             statuses.append(STATUS_OF_CODE[res.code][0].value if res.code in STATUS_OF_CODE else "failure")
     elapsed = time.perf_counter() - start
     if best is None:
+        if too_high is not None:
+            assert heights is not None
+            _, worst, k = too_high
+            low, high = heights
+            side = f"above max_height {high:g} m" if worst > high else f"below min_height {low:g} m"
+            message = (
+                f"every one-step plan takes the CoM {side} (the closest, to candidate {k}, reaches "
+                f"{worst:.3f} m above its support): allow more height, or offer other footholds"
+            )
+            return _not_found(
+                stance, StepStatus.HEIGHT_LIMIT, message, elapsed, criterion, tuple(statuses), best_latest
+            )
         if seen_swing:
             status = StepStatus.SWING_TIME_TOO_LONG
             message = (
@@ -441,4 +505,12 @@ def _not_found(
     )
 
 
-__all__ = ["CRITERIA", "StepPlan", "StepStatus", "candidate_contacts", "plan_pairs", "plan_step"]
+__all__ = [
+    "CRITERIA",
+    "StepPlan",
+    "StepStatus",
+    "candidate_contacts",
+    "height_limits",
+    "plan_pairs",
+    "plan_step",
+]
