@@ -91,19 +91,25 @@ def _fail(code, latest):
 
 
 @jit
-def _feasible_end(ok, bad, rows, nv, st, lim, grid, lo, hi, ws, iws, trial, max_iter):
-    """Bisect the switch ratio between ``ok`` and ``bad`` on feasibility (finite cost), BISECTIONS // 2 steps.
+def _alpha_feasible(rows, nv, st, alpha, lim, grid, lo, hi, ws) -> bool:
+    """Exact verdict of the zero-step problem at the switch ratio ``alpha`` (no solve)."""
+    n = grid.shape[1] - 1
+    delta = grid[1, :n]
+    _, _, zg, zdg = alpha_rows(rows, nv, st, alpha, lim, delta, lo, hi)
+    return check_rows(delta, lo, hi, zg, zdg, ws) == Code.FEASIBLE_VERDICT.value
+
+
+@jit
+def _feasible_end(ok, bad, rows, nv, st, lim, grid, lo, hi, ws, steps):
+    """Bisect the switch ratio between ``ok`` and ``bad`` on feasibility (the exact verdict), ``steps`` times.
 
     Returns the end on the ``ok`` side (feasible whenever one of the midpoints was; ``ok`` itself is
-    not re-checked). ``trial`` (2 N + 1) is scratch.
+    not re-checked). The verdict alone decides (about a sixth of a solve); the caller solves at the
+    ratio it keeps.
     """
-    n = grid.shape[1] - 1
-    for _ in range(BISECTIONS // 2):
+    for _ in range(steps):
         mid = 0.5 * (ok + bad)
-        _, _, cost, _ = _solve_alpha(
-            rows, nv, st, mid, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-        )
-        if cost < math.inf:
+        if _alpha_feasible(rows, nv, st, mid, lim, grid, lo, hi, ws):
             ok = mid
         else:
             bad = mid
@@ -266,7 +272,7 @@ def plan_pair(
         if ok_alpha < 0.0 and alpha_seed == 0.0 and ALPHA_SCAN > 1:
             # feasible only below the first sample: the largest feasible ratio there, by bisection
             alpha_seed = _feasible_end(
-                0.0, 1.0 / (ALPHA_SCAN - 1), rows, nv, st, lim, grid, lo, hi, ws, iws, trial, max_iter
+                0.0, 1.0 / (ALPHA_SCAN - 1), rows, nv, st, lim, grid, lo, hi, ws, BISECTIONS // 2
             )
         if ok_alpha < 0.0 and alpha_seed > 0.0:
             # feasible ratios between the samples: start from the verdict's
@@ -283,7 +289,31 @@ def plan_pair(
             b_lo = b_hi = 0.0
             cost = math.inf
         else:
-            if bad_alpha <= 1.0:
+            if bad_alpha <= 1.0 and min_step_time <= 0.0:
+                # no swing-time limit: the largest feasible ratio, on the verdict, then one solve there
+                lo_a = _feasible_end(ok_alpha, bad_alpha, rows, nv, st, lim, grid, lo, hi, ws, BISECTIONS)
+                if lo_a > ok_alpha:
+                    c_k, it, cost_k, om_k = _solve_alpha(
+                        rows,
+                        nv,
+                        st,
+                        lo_a,
+                        lim,
+                        grid,
+                        lo,
+                        hi,
+                        ws,
+                        iws,
+                        trial[: n + 1],
+                        trial[n + 1 :],
+                        max_iter,
+                    )
+                    iters += it
+                    if cost_k < math.inf:
+                        ok_alpha, omega, code = lo_a, om_k, c_k
+                        for i in range(2 * n + 1):
+                            out[i] = trial[i]
+            elif bad_alpha <= 1.0:
                 lo_a, hi_a = ok_alpha, bad_alpha
                 for _ in range(BISECTIONS):
                     mid = 0.5 * (lo_a + hi_a)
@@ -324,7 +354,7 @@ def plan_pair(
                     low_ok = a_k
                     break
                 low_bad = a_k
-            low_ok = _feasible_end(low_ok, low_bad, rows, nv, st, lim, grid, lo, hi, ws, iws, trial, max_iter)
+            low_ok = _feasible_end(low_ok, low_bad, rows, nv, st, lim, grid, lo, hi, ws, BISECTIONS // 2)
             middle = 0.5 * (low_ok + ok_alpha)
             c_k, it, cost_k, om_k = _solve_alpha(
                 rows, nv, st, middle, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
