@@ -730,8 +730,32 @@ def _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi):
 @jit
 def _omega_setup(omega, rows, nv, st, limits, grid, lo, hi, work, share):
     """Rows at a fixed omega_i, beta at ``share`` of :func:`switch_range` (0: its lowest value) and the h
-    target; ``(ok, beta, target)``."""
-    ok, b_lo, b_hi, _, _ = switch_range(omega, rows, nv, st, limits, grid, lo, hi, work)
+    target; ``(ok, beta, target)``.
+
+    On flat ground the target is 0 for every beta: the stance rows' range is enough (a pattern with no
+    root of h says so itself), which saves the extreme profiles at each of the refinement's evaluations.
+    """
+    if st[6] == 0.0:
+        n = grid.shape[1] - 1
+        g = limits.gravity
+        fill_rows(
+            grid[1, :n],
+            limits.lambda_min,
+            limits.lambda_max,
+            g,
+            limits.z_low,
+            limits.z_high,
+            omega,
+            omega,
+            lo,
+            hi,
+        )
+        if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
+            return False, 0.0, 0.0
+        b_lo, b_hi = beta_range(rows, nv, st[0], st[1], st[2], st[3], omega)
+        ok = b_lo <= b_hi
+    else:
+        ok, b_lo, b_hi, _, _ = switch_range(omega, rows, nv, st, limits, grid, lo, hi, work)
     if not ok:
         return False, 0.0, 0.0
     beta = b_lo + share * (b_hi - b_lo)
