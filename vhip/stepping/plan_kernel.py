@@ -134,6 +134,18 @@ def _solve_alpha(rows, nv, st, alpha, lim, grid, lo, hi, ws, iws, phi, lambdas, 
 
 
 @jit
+def _solve_late(rows, nv, st, alpha, lim, grid, lo, hi, ws, iws, trial, max_iter, min_step_time):
+    """:func:`_solve_alpha` into ``trial`` (profile, then stiffnesses); ``(late, code, iterations, omega)``,
+    ``late`` when the cost-optimal profile at ``alpha`` exists and steps at or after ``min_step_time``."""
+    n = grid.shape[1] - 1
+    code, it, cost, omega = _solve_alpha(
+        rows, nv, st, alpha, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+    )
+    late = cost < math.inf and switch_time(trial[: n + 1], grid[0], alpha * omega)[0] >= min_step_time
+    return late, code, it, omega
+
+
+@jit
 def _blend_time(tau, phi_a, phi_b, st, rows, nv, lim, grid, lo, hi, work):
     """Latest step time of the blend ``(1 - tau) phi_a + tau phi_b``, h restored (profile in ``work[2]``)."""
     n = grid.shape[1] - 1
@@ -259,14 +271,13 @@ def plan_pair(
         code = Code.FAILURE.value
         for k in range(ALPHA_SCAN - 1, 0, -1):
             a_k = k / (ALPHA_SCAN - 1)
-            c_k, it, cost_k, om_k = _solve_alpha(
-                rows, nv, st, a_k, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+            late, c_k, it, om_k = _solve_late(
+                rows, nv, st, a_k, lim, grid, lo, hi, ws, iws, trial, max_iter, min_step_time
             )
             iters += it
-            if cost_k < math.inf and switch_time(trial[: n + 1], s, a_k * om_k)[0] >= min_step_time:
+            if late:
                 ok_alpha, omega, code = a_k, om_k, c_k
-                for i in range(2 * n + 1):
-                    out[i] = trial[i]
+                out[:] = trial
                 break
             bad_alpha = a_k
         if ok_alpha < 0.0 and alpha_seed == 0.0 and ALPHA_SCAN > 1:
@@ -276,14 +287,13 @@ def plan_pair(
             )
         if ok_alpha < 0.0 and alpha_seed > 0.0:
             # feasible ratios between the samples: start from the verdict's
-            c_k, it, cost_k, om_k = _solve_alpha(
-                rows, nv, st, alpha_seed, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+            late, c_k, _, om_k = _solve_late(
+                rows, nv, st, alpha_seed, lim, grid, lo, hi, ws, iws, trial, max_iter, min_step_time
             )
-            if cost_k < math.inf and switch_time(trial[: n + 1], s, alpha_seed * om_k)[0] >= min_step_time:
+            if late:
                 ok_alpha, omega, code = alpha_seed, om_k, c_k
                 bad_alpha = min(alpha_seed + 1.0 / (ALPHA_SCAN - 1), 1.0)
-                for i in range(2 * n + 1):
-                    out[i] = trial[i]
+                out[:] = trial
         if ok_alpha < 0.0:
             # no sampled ratio steps late enough (or none is feasible): the latest-step path below
             b_lo = b_hi = 0.0
@@ -293,50 +303,24 @@ def plan_pair(
                 # no swing-time limit: the largest feasible ratio, on the verdict, then one solve there
                 lo_a = _feasible_end(ok_alpha, bad_alpha, rows, nv, st, lim, grid, lo, hi, ws, BISECTIONS)
                 if lo_a > ok_alpha:
-                    c_k, it, cost_k, om_k = _solve_alpha(
-                        rows,
-                        nv,
-                        st,
-                        lo_a,
-                        lim,
-                        grid,
-                        lo,
-                        hi,
-                        ws,
-                        iws,
-                        trial[: n + 1],
-                        trial[n + 1 :],
-                        max_iter,
+                    late, c_k, it, om_k = _solve_late(
+                        rows, nv, st, lo_a, lim, grid, lo, hi, ws, iws, trial, max_iter, min_step_time
                     )
                     iters += it
-                    if cost_k < math.inf:
+                    if late:
                         ok_alpha, omega, code = lo_a, om_k, c_k
-                        for i in range(2 * n + 1):
-                            out[i] = trial[i]
+                        out[:] = trial
             elif bad_alpha <= 1.0:
                 lo_a, hi_a = ok_alpha, bad_alpha
                 for _ in range(BISECTIONS):
                     mid = 0.5 * (lo_a + hi_a)
-                    c_k, it, cost_k, om_k = _solve_alpha(
-                        rows,
-                        nv,
-                        st,
-                        mid,
-                        lim,
-                        grid,
-                        lo,
-                        hi,
-                        ws,
-                        iws,
-                        trial[: n + 1],
-                        trial[n + 1 :],
-                        max_iter,
+                    late, c_k, it, om_k = _solve_late(
+                        rows, nv, st, mid, lim, grid, lo, hi, ws, iws, trial, max_iter, min_step_time
                     )
                     iters += it
-                    if cost_k < math.inf and switch_time(trial[: n + 1], s, mid * om_k)[0] >= min_step_time:
+                    if late:
                         lo_a, omega, code = mid, om_k, c_k
-                        for i in range(2 * n + 1):
-                            out[i] = trial[i]
+                        out[:] = trial
                     else:
                         hi_a = mid
                 ok_alpha = lo_a
@@ -347,23 +331,19 @@ def plan_pair(
                 a_k = k / (ALPHA_SCAN - 1)
                 if a_k >= ok_alpha:
                     break
-                c_k, it, cost_k, om_k = _solve_alpha(
-                    rows, nv, st, a_k, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
-                )
-                if cost_k < math.inf:
+                if _alpha_feasible(rows, nv, st, a_k, lim, grid, lo, hi, ws):
                     low_ok = a_k
                     break
                 low_bad = a_k
             low_ok = _feasible_end(low_ok, low_bad, rows, nv, st, lim, grid, lo, hi, ws, BISECTIONS // 2)
             middle = 0.5 * (low_ok + ok_alpha)
-            c_k, it, cost_k, om_k = _solve_alpha(
-                rows, nv, st, middle, lim, grid, lo, hi, ws, iws, trial[: n + 1], trial[n + 1 :], max_iter
+            late, c_k, it, om_k = _solve_late(
+                rows, nv, st, middle, lim, grid, lo, hi, ws, iws, trial, max_iter, min_step_time
             )
             iters += it
-            if cost_k < math.inf and switch_time(trial[: n + 1], s, middle * om_k)[0] >= min_step_time:
+            if late:
                 ok_alpha, omega, code = middle, om_k, c_k
-                for i in range(2 * n + 1):
-                    out[i] = trial[i]
+                out[:] = trial
             alpha_best = ok_alpha
             cost = stiffness_variation_cost(phi, delta)
             b_lo = b_hi = alpha_best * omega
