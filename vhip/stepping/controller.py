@@ -198,8 +198,8 @@ class StepStabilizer(Controller):
             cop_gain=cop_gain,
             rest_tolerance=rest_tolerance,
             mass=mass,
-            max_height=None if self._heights is None else _finite(self._heights[1]),
-            min_height=None if self._heights is None else _finite(self._heights[0]),
+            max_height=max_height,  # validated above, as Stabilizer3D validates them
+            min_height=min_height,
         )
         self._stabilizers: dict[int, Stabilizer3D] = {}
         self._pairs: dict[tuple[int, ...], Any] = {}
@@ -512,10 +512,6 @@ class StepStabilizer(Controller):
             f"StepStabilizer(stance={self.stance.position.tolist()}, candidates={len(self.candidates)}, "
             f"min_step_time={self.min_step_time!r}, sequence={self.sequence})"
         )
-
-
-def _finite(value: float) -> float | None:
-    return value if math.isfinite(value) else None
 
 
 def _refinements(value: Any, nb_steps: int) -> tuple[int, ...]:

@@ -39,13 +39,13 @@ import numpy as np
 from .._jit import jit, warmup
 from ..model.frame import lift_onto_plane
 from ..problem.boundedness import boundedness_residual_scaled, packed_grid, stiffness_variation_cost
-from ..problem.polytope import extreme_points, fill_rows, linear_status
+from ..problem.polytope import fill_rows
 from ..problem.status import Code
 from ..solvers.dedicated.kernel import check_rows, optimize_rows, workspace
 from .bound import rejects
 from .core import alpha_rows, beta_range, prepare_rows, state_of
 from .model import MAX_VERTICES
-from .timing import latest_step, latest_step_from, root_between, switch_interval, switch_time
+from .timing import latest_step, latest_step_from, root_between, switch_range, switch_time
 from .verdict import FLAT_TOLERANCE, SWING_TIME_TOO_LONG, alpha_search, hull_omega_range
 
 ALPHA_SCAN = 12
@@ -156,20 +156,12 @@ def _blend_time(tau, phi_a, phi_b, st, rows, nv, lim, grid, lo, hi, work):
     for i in range(n + 1):
         blend[i] = (1.0 - tau) * phi_a[i] + tau * phi_b[i]
     omega = math.sqrt(blend[n])
-    fill_rows(delta, lim.lambda_min, lim.lambda_max, g, lim.z_low, lim.z_high, omega, omega, lo, hi)
-    if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
+    # the rows at omega, the lowest beta with a profile, and the extreme profiles in work[3], work[4]
+    ok, b_lo, _, _, _ = switch_range(omega, rows, nv, st, lim, grid, lo, hi, work[3:5])
+    if not ok:
         return -1.0, 0.0
-    b_lo, b_hi = beta_range(rows, nv, st[0], st[1], st[2], st[3], omega)
-    if b_lo > b_hi:
-        return -1.0, 0.0
-    extreme_points(lo, hi, work[3], work[4])
     zg = st[4] / g
     zdg = st[5] / g
-    h_soft = boundedness_residual_scaled(work[3], delta, zg, zdg)
-    h_stiff = boundedness_residual_scaled(work[4], delta, zg, zdg)
-    b_lo, b_hi = switch_interval(b_lo, b_hi, st[6], g, h_soft, h_stiff)  # the lowest beta with a profile
-    if b_lo > b_hi:
-        return -1.0, 0.0
     target = -st[6] * b_lo / g
     if boundedness_residual_scaled(blend, delta, zg, zdg) < target:
         root_between(work[3], blend, delta, zg, zdg, target, work[2])

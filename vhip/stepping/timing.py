@@ -416,6 +416,21 @@ def switch_interval(b_lo, b_hi, dh, g, h_soft, h_stiff) -> tuple[float, float]:
 
 
 @jit
+def stance_switch_range(omega, rows, nv, st, limits, grid, lo, hi) -> tuple[bool, float, float]:
+    r"""The rows at a fixed :math:`\omega_i` (into ``lo``, ``hi``) and the range of :math:`\beta` the
+    stance rows allow: ``(ok, b_lo, b_hi)``, ``ok`` False when the rows or the range are empty."""
+    n = grid.shape[1] - 1
+    fill_rows(
+        grid[1, :n], limits.lambda_min, limits.lambda_max, limits.gravity, limits.z_low, limits.z_high,
+        omega, omega, lo, hi,
+    )  # fmt: skip
+    if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
+        return False, 0.0, 0.0
+    b_lo, b_hi = beta_range(rows, nv, st[0], st[1], st[2], st[3], omega)
+    return b_lo <= b_hi, b_lo, b_hi
+
+
+@jit
 def switch_range(omega, rows, nv, st, limits, grid, lo, hi, work) -> tuple[bool, float, float, float, float]:
     r"""The rows at a fixed :math:`\omega_i` (into ``lo``, ``hi``) and the switch values with a profile.
 
@@ -424,17 +439,12 @@ def switch_range(omega, rows, nv, st, limits, grid, lo, hi, work) -> tuple[bool,
     range of :math:`h`; the extreme profiles are in ``work[0]`` (softest) and ``work[1]`` (stiffest).
     ``ok`` is False when no profile exists at this :math:`\omega_i`.
     """
+    ok, b_lo, b_hi = stance_switch_range(omega, rows, nv, st, limits, grid, lo, hi)
+    if not ok:
+        return False, 0.0, 0.0, 0.0, 0.0
     n = grid.shape[1] - 1
     delta = grid[1, :n]
     g = limits.gravity
-    fill_rows(
-        delta, limits.lambda_min, limits.lambda_max, g, limits.z_low, limits.z_high, omega, omega, lo, hi
-    )
-    if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
-        return False, 0.0, 0.0, 0.0, 0.0
-    b_lo, b_hi = beta_range(rows, nv, st[0], st[1], st[2], st[3], omega)
-    if b_lo > b_hi:
-        return False, 0.0, 0.0, 0.0, 0.0
     extreme_points(lo, hi, work[0], work[1])
     h_soft = boundedness_residual_scaled(work[0], delta, st[4] / g, st[5] / g)
     h_stiff = boundedness_residual_scaled(work[1], delta, st[4] / g, st[5] / g)
@@ -450,10 +460,11 @@ def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best, stop_
     switch; on flat ground or up a step also the softest target), and for a
     step down (:math:`\Delta_h < 0`, where a larger :math:`\beta` allows a
     softer profile) also its largest. (Brent's method over the interval, which
-    this replaced, found the same latest steps within 5e-7 s on 94 random steps
-    down, at 10-30x the cost.) Returns ``(-1, 0)`` when no profile exists at
-    this :math:`\omega_i` (exact: the polytope with :math:`\varphi_N =
-    \omega_i^2`, the range of :math:`h` over it and the stance rows).
+    this replaced, found the same latest steps within 4.2e-7 s on 94 random steps
+    down; verdicts down a step are 7-18x faster without it, docs/notes/stepping.md.)
+    Returns ``(-1, 0)`` when no profile exists at this :math:`\omega_i` (exact: the
+    polytope with :math:`\varphi_N = \omega_i^2`, the range of :math:`h` over it and
+    the stance rows).
     ``stop_at`` [s]: stop at the first profile that steps at or after it.
     """
     ok, b_lo, b_hi, h_soft, h_stiff = switch_range(omega, rows, nv, st, limits, grid, lo, hi, work)
@@ -639,15 +650,8 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
         for _ in range(EXTRA_STARTS + 1):
             if best_t >= stop_at:
                 break
-            k_next = k_first
+            k_next = k_first if k_first >= 0 else _best_other_maximum(ts, k_best)
             k_first = -1
-            for k in range(SCAN_POINTS):
-                if k_next == k_best or ts[k] < 0.0 or k == k_best:
-                    continue
-                left = ts[k - 1] if k > 0 else -1.0
-                right = ts[k + 1] if k + 1 < SCAN_POINTS else -1.0
-                if ts[k] >= left and ts[k] >= right and (k_next < 0 or ts[k] > ts[k_next]):
-                    k_next = k
             if k_next < 0:
                 break
             t_k, b_k = latest_at_omega(ws[k_next], rows, nv, st, limits, grid, lo, hi, work, tmp, math.inf)
@@ -660,6 +664,20 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
                 for i in range(n + 1):
                     best[i] = tmp[i]
     return best_t, best_w, best_b
+
+
+@jit
+def _best_other_maximum(ts, k_best) -> int:
+    """Index of the highest local maximum of the scan ``ts`` other than ``k_best`` (-1: none left)."""
+    k_next = -1
+    for k in range(ts.shape[0]):
+        if ts[k] < 0.0 or k == k_best:
+            continue
+        left = ts[k - 1] if k > 0 else -1.0
+        right = ts[k + 1] if k + 1 < ts.shape[0] else -1.0
+        if ts[k] >= left and ts[k] >= right and (k_next < 0 or ts[k] > ts[k_next]):
+            k_next = k
+    return k_next
 
 
 # Local refinement: hill climbing over bound patterns ----------------------------------------------
@@ -728,34 +746,21 @@ def _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi):
 
 
 @jit
-def _omega_setup(omega, rows, nv, st, limits, grid, lo, hi, work, share):
-    """Rows at a fixed omega_i, beta at ``share`` of :func:`switch_range` (0: its lowest value) and the h
-    target; ``(ok, beta, target)``.
-
-    On flat ground the target is 0 for every beta: the stance rows' range is enough (a pattern with no
-    root of h says so itself), which saves the extreme profiles at each of the refinement's evaluations.
-    """
+def _switch_bounds(omega, rows, nv, st, limits, grid, lo, hi, work) -> tuple[bool, float, float]:
+    """:func:`switch_range`'s ``(ok, b_lo, b_hi)``; on flat ground the target of h is 0 for every beta,
+    so the stance rows' range is enough (a pattern with no root of h says so itself), which saves the
+    extreme profiles at each of the refinement's evaluations."""
     if st[6] == 0.0:
-        n = grid.shape[1] - 1
-        g = limits.gravity
-        fill_rows(
-            grid[1, :n],
-            limits.lambda_min,
-            limits.lambda_max,
-            g,
-            limits.z_low,
-            limits.z_high,
-            omega,
-            omega,
-            lo,
-            hi,
-        )
-        if linear_status(lo, hi) != Code.FEASIBLE_VERDICT.value:
-            return False, 0.0, 0.0
-        b_lo, b_hi = beta_range(rows, nv, st[0], st[1], st[2], st[3], omega)
-        ok = b_lo <= b_hi
-    else:
-        ok, b_lo, b_hi, _, _ = switch_range(omega, rows, nv, st, limits, grid, lo, hi, work)
+        return stance_switch_range(omega, rows, nv, st, limits, grid, lo, hi)
+    ok, b_lo, b_hi, _, _ = switch_range(omega, rows, nv, st, limits, grid, lo, hi, work)
+    return ok, b_lo, b_hi
+
+
+@jit
+def _omega_setup(omega, rows, nv, st, limits, grid, lo, hi, work, share):
+    """Rows at a fixed omega_i, beta at ``share`` of :func:`_switch_bounds` (0: its lowest value) and the
+    h target; ``(ok, beta, target)``."""
+    ok, b_lo, b_hi = _switch_bounds(omega, rows, nv, st, limits, grid, lo, hi, work)
     if not ok:
         return False, 0.0, 0.0
     beta = b_lo + share * (b_hi - b_lo)
@@ -764,9 +769,9 @@ def _omega_setup(omega, rows, nv, st, limits, grid, lo, hi, work, share):
 
 @jit
 def beta_share(omega, beta, rows, nv, st, limits, grid, lo, hi, work) -> float:
-    r"""Where :math:`\beta` lies in :func:`switch_range` at :math:`\omega_i`: 0 at its lowest, 1 at its
+    r"""Where :math:`\beta` lies in :func:`_switch_bounds` at :math:`\omega_i`: 0 at its lowest, 1 at its
     highest (0 for a single point or no range)."""
-    ok, b_lo, b_hi, _, _ = switch_range(omega, rows, nv, st, limits, grid, lo, hi, work)
+    ok, b_lo, b_hi = _switch_bounds(omega, rows, nv, st, limits, grid, lo, hi, work)
     if not ok or not b_hi > b_lo:
         return 0.0
     return min(max((beta - b_lo) / (b_hi - b_lo), 0.0), 1.0)
