@@ -25,7 +25,7 @@ require_modules(KINEMATIC)
 from vhip.humanoid import command, stepping_demo  # noqa: E402
 from vhip.humanoid.ik import FREE_SOLE, STANCE_SOLE  # noqa: E402
 
-#: Simulated time of the short run [s]: the touchdown (0.25 s) and the rear foot's lift-off after it.
+#: Simulated time of the short run [s]: the touchdown (0.255 s) and the rear foot's lift-off after it.
 SHORT = 0.66
 
 
@@ -39,10 +39,12 @@ def test_one_step_onto_the_landing_contact(short_run):
     trajectory, metrics, _robot = short_run
     assert metrics["steps"] == 1
     assert metrics["liftoff_time"] == pytest.approx(0.0)  # too fast to stop in place: steps at once
-    assert metrics["touchdown_time"] == pytest.approx(0.25)  # at the min step time, within a cycle
+    # after the min step time, within the cycle that follows it (the plans keep the 5 mm CoP margin)
+    first = stepping_demo.MIN_STEP_TIME
+    assert first <= metrics["touchdown_time"] < first + stepping_demo.CONTROL_PERIOD
     switches = np.flatnonzero(np.diff(trajectory.support))
-    assert len(switches) == 1
-    assert trajectory.t[switches[0]] == pytest.approx(metrics["touchdown_time"])
+    assert len(switches) == 1  # the support swaps at the first row after the touchdown
+    assert trajectory.t[switches[0]] <= metrics["touchdown_time"] + 1e-9 < trajectory.t[switches[0] + 1]
     assert 0.9 < metrics["initial_speed"] < 1.2
     # every plan keeps the CoM within the legs' reach (the contacts are at z = 0)
     assert 0.85 < metrics["max_height"] < 0.92
@@ -115,7 +117,9 @@ def test_command_writes_video_html_and_json(tmp_path, capsys):
     text = html.read_text(encoding="utf-8")
     assert "<canvas" in text and "__DATA__" not in text
     saved = json.loads(js.read_text(encoding="utf-8"))
-    assert saved["steps"] == 1 and saved["touchdown_time"] == pytest.approx(0.25)
+    assert saved["steps"] == 1
+    first = stepping_demo.MIN_STEP_TIME
+    assert first <= saved["touchdown_time"] < first + stepping_demo.CONTROL_PERIOD
 
 
 def test_frame_without_mujoco_gl_in_the_environment(tmp_path):

@@ -47,6 +47,8 @@ def test_step_too_fast_exits_1(capsys):
         ["step", "--distance", "0.1"],  # the feet would overlap: named as --distance
         ["step", "--max-height", "0.5"],  # below the rest height 0.8 m
         ["step", "--min-height", "0.9"],
+        ["step", "--cop-margin", "-0.001"],
+        ["step", "--cop-margin", "0.07"],  # more than the foot's inradius, 6 cm
     ],
 )
 def test_bad_options_exit_2(argv, capsys):
@@ -68,15 +70,25 @@ def test_swing_refinements_reach_the_first_cycle_limit(capsys):
 
 
 def test_max_height_bounds_the_step(capsys):
-    """Pushed back with the only foothold ahead: unbounded it rises to 1.76 m; with --max-height 1.2 it
-    says that every plan goes higher, and by how much."""
-    assert main(["step", "--speed", "-0.5"]) == 0
-    assert "0.800 .. 1.763 m above the support" in capsys.readouterr().out
-    assert main(["step", "--speed", "-0.5", "--max-height", "1.2"]) == 1
+    """At 0.9 m/s with a 0.3 s swing the step lifts the CoM to 0.98 m; with --max-height 0.85 the
+    controller says that every plan goes higher, and by how much."""
+    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3"]) == 0
+    assert "0.800 .. 0.981 m above the support" in capsys.readouterr().out
+    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-height", "0.85"]) == 1
     out = capsys.readouterr().out
-    assert "(height_limit)" in out and "above max_height 1.2 m" in out
+    assert "(height_limit)" in out and "above max_height 0.85 m" in out and "reaches 0.874 m" in out
     assert main(["step", "--speed", "1.0", "--max-height", "0.9"]) == 0
     assert "came to rest       yes" in capsys.readouterr().out
+
+
+def test_cop_margin_is_kept_and_lowers_the_limit(capsys):
+    """B, d = 0.45, T = 0.3 s: 0.96 m/s comes to rest with the CoP on the foot's edge, not with 5 mm kept."""
+    assert main(["step", "--speed", "0.96", "--min-step-time", "0.3"]) == 0
+    assert "CoP margin         0.00 mm" in capsys.readouterr().out
+    assert main(["step", "--speed", "0.96", "--min-step-time", "0.3", "--cop-margin", "0.005"]) == 1
+    assert "one-step verdict   no" in capsys.readouterr().out
+    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--cop-margin", "0.005"]) == 0
+    assert "CoP margin         5.00 mm" in capsys.readouterr().out
 
 
 def test_grid_of_candidates(capsys):

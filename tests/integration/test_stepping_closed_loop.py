@@ -72,8 +72,9 @@ def test_finer_swing_grid_reaches_the_first_cycle_limit(name, distance, step_tim
 
     def run(refinements, speed):
         controller = vhip.StepStabilizer(
-            stance, [target], min_step_time=step_time, dt=study.DT, swing_refinements=refinements, **KW
-        )
+            stance, [target], min_step_time=step_time, dt=study.DT, swing_refinements=refinements,
+            cop_margin=study.NOTES_COP_MARGIN, **KW,
+        )  # fmt: skip
         grids = set()
         compute = controller.compute
 

@@ -96,14 +96,14 @@ def test_bad_height_limits(kwargs, field):
 
 
 def test_step_stabilizer_keeps_the_com_below_max_height_or_says_why():
-    """Pushed back with the only foothold ahead: unbounded, the CoM rises to ~1.76 m before the step."""
+    """At 0.9 m/s with a 0.3 s swing the step plan lifts the CoM to ~0.98 m; below 0.85 m none exists."""
     stance, target = foot(0.0), foot(0.45)
-    com, comd = np.array([0.0, 0.0, 0.8]), np.array([-0.5, 0.0, 0.0])
-    unbounded = StepStabilizer(stance, [target], **KW)
+    com, comd = np.array([0.0, 0.0, 0.8]), np.array([0.9, 0.0, 0.0])
+    unbounded = StepStabilizer(stance, [target], min_step_time=0.3, **KW)
     free = simulate(unbounded, com, comd, duration=6.0, dt=0.03)
-    assert free.metrics["height_max"] > 1.7 and unbounded.steps == 1
-    controller = StepStabilizer(stance, [target], max_height=1.2, **KW)
+    assert free.metrics["height_max"] > 0.95 and unbounded.steps == 1 and free.came_to_rest
+    controller = StepStabilizer(stance, [target], min_step_time=0.3, max_height=0.85, **KW)
     with pytest.raises(NoStepFound) as info:
         controller.compute(com, comd)
-    assert info.value.plan.status is StepStatus.HEIGHT_LIMIT and "max_height 1.2 m" in str(info.value)
-    assert controller.limits.max_height == 1.2
+    assert info.value.plan.status is StepStatus.HEIGHT_LIMIT and "max_height 0.85 m" in str(info.value)
+    assert controller.limits.max_height == 0.85

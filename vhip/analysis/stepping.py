@@ -32,6 +32,9 @@ from ..stepping.controller import StepStabilizer
 
 G = DEFAULT_GRAVITY  # [m s^-2]
 LIMITS = {"target_height": 0.8, "lambda_min": 0.1 * G, "lambda_max": 2.0 * G}
+NOTES_COP_MARGIN = 0.0
+"""The notes' model keeps no CoP margin [m] (:class:`vhip.StepStabilizer`'s default is 5 mm): the sweeps
+and the tables use it, so that the closed loop compares with the verdicts of the T-RO model."""
 FOOT = (0.12, 0.06)
 STANCE_X = {"B": 0.0, "A": 0.35}
 STEP_TIMES = (0.0, 0.2, 0.3, 0.4)
@@ -88,7 +91,9 @@ def run(
 ) -> Any:
     """Closed loop of :class:`vhip.stepping.StepStabilizer` (the one foothold of the scenario)."""
     stance, target, com = scenario(name, distance, rise)
-    controller = StepStabilizer(stance, [target], min_step_time=min_step_time, dt=DT, **LIMITS)
+    controller = StepStabilizer(
+        stance, [target], min_step_time=min_step_time, dt=DT, cop_margin=NOTES_COP_MARGIN, **LIMITS
+    )
     return simulate(controller, com, [speed, 0.0, 0.0], dt=DT, duration=duration, stop_at_rest=True)
 
 

@@ -95,6 +95,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         default=None,
         help="lowest CoM height above the contact in use [m] (default: none; at most the rest height)",
     )
+    ctl.add_argument(
+        "--cop-margin",
+        type=number(0.0, 0.05),
+        default=0.0,
+        help="distance every CoP keeps to the edges of the foot in contact [m], in place, at takeoff and "
+        "after landing (default: 0, the notes' model; a robot wants a few mm, e.g. 0.005)",
+    )
     ctl.add_argument("--dt", type=number(0.0, 1.0, strict=True), default=0.03, help="control period [s]")
     ctl.add_argument(
         "--duration",
@@ -226,13 +233,13 @@ def run(args: argparse.Namespace) -> int:
     controller = StepStabilizer(
         stance, candidates, min_step_time=args.min_step_time, dt=args.dt, nb_steps=args.nb_steps,
         criterion=args.criterion, sequence=walk, swing_refinements=args.swing_refinements,
-        max_height=args.max_height, min_height=args.min_height, **limits,
+        max_height=args.max_height, min_height=args.min_height, cop_margin=args.cop_margin, **limits,
     )  # fmt: skip
     if not walk:
         try:
             codes, _ = one_step_codes(
                 stance, candidates, com, comd, min_step_time=args.min_step_time, nb_steps=args.nb_steps,
-                full_search=False, **limits,
+                full_search=False, cop_margin=args.cop_margin, **limits,
             )  # fmt: skip
         except ProblemError as exc:
             if exc.field != "targets":
@@ -315,8 +322,9 @@ def run(args: argparse.Namespace) -> int:
             z=args.rise,
         )
         fmap = foothold_map(
-            stance, grid, com, comd, min_step_time=args.min_step_time, nb_steps=args.nb_steps, **limits
-        )
+            stance, grid, com, comd, min_step_time=args.min_step_time, nb_steps=args.nb_steps,
+            cop_margin=args.cop_margin, **limits,
+        )  # fmt: skip
         saved = save_foothold_map(fmap, stance, args.map, candidates=candidates, com=com, capture_point=xi)
         print(f"  foothold map       {saved} ({fmap.rate:.0f} footholds/s)")
     if args.animate and len(result.t) == 0:

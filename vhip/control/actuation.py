@@ -54,6 +54,7 @@ from .. import _validation as check
 from ..exceptions import ProblemError
 from ..model.contact import Contact
 from ..model.pendulum import lip_capture_point
+from ..model.polygon import clip_polygon, shrink
 from .controls import Controls
 
 #: Relative size under which a half-plane normal counts as zero (a vertical joint axis gives no CoP bound).
@@ -140,22 +141,6 @@ def normal_force_bound(mass: float, lambda_max: float, height: float) -> float:
     return m * lam * z
 
 
-def clip_polygon(
-    vertices: NDArray[np.float64], normal: NDArray[np.float64], offset: float
-) -> NDArray[np.float64]:
-    """The part of a convex polygon (k x 2, in order) where ``normal . p <= offset`` (Sutherland-Hodgman)."""
-    out = []
-    k = len(vertices)
-    for i in range(k):
-        p, q = vertices[i], vertices[(i + 1) % k]
-        sp, sq = float(normal @ p) - offset, float(normal @ q) - offset
-        if sp <= 0.0:
-            out.append(p)
-        if sp * sq < 0.0:
-            out.append(p + (sp / (sp - sq)) * (q - p))
-    return np.array(out).reshape(-1, 2)
-
-
 def ankle_halfplanes(
     ankle: AnkleGeometry, normal_force: float, tangential_ratio: float, reach: float
 ) -> list[tuple[NDArray[np.float64], float]]:
@@ -192,22 +177,6 @@ def ankle_halfplanes(
         planes.append((w, centre + beta))
         planes.append((-w, -centre + beta))
     return planes
-
-
-def shrink(vertices: NDArray[np.float64], margin: float) -> NDArray[np.float64]:
-    """A convex polygon (k x 2, counter-clockwise) with every edge moved inwards by ``margin`` [m]."""
-    if margin == 0.0:
-        return vertices
-    out = vertices
-    k = len(vertices)
-    for i in range(k):
-        p, q = vertices[i], vertices[(i + 1) % k]
-        edge = q - p
-        outward = np.array([edge[1], -edge[0]]) / np.linalg.norm(edge)
-        out = clip_polygon(out, outward, float(outward @ p) - margin)
-        if len(out) < 3:
-            break
-    return out
 
 
 def _polygon(vertices: NDArray[np.float64], tolerance: float = 1e-9) -> NDArray[np.float64]:
@@ -483,9 +452,7 @@ def actuation_limits(
     if shared and len(soles) > 1:
         region = shared_support_region(soles, ankles, force, tangential_ratio, position)
         if cop_margin > 0.0:
-            region = Contact(
-                region.position, region.rotation, vertices=shrink(np.array(region.vertices), cop_margin)
-            )
+            region = region.shrunk(cop_margin)
         return ActuationLimits(region, lo, hi, force, float(cop_margin))
     regions = [
         cop_region(sole, ankle, share * force, tangential_ratio, cop_margin, "centre")

@@ -374,7 +374,8 @@ def step_metrics(
     err = np.linalg.norm(trajectory.com - trajectory.com_ref, axis=1)
     violation = max(robot.limit_violation(q) for q in trajectory.q)
     landing = trajectory.contacts[1]
-    at_touchdown = int(np.argmin(np.abs(trajectory.t - trajectory.touchdown)))
+    # the last row of the swing (the support swaps after it; a touchdown within an IK step lands between rows)
+    at_touchdown = int(np.flatnonzero(trajectory.t <= trajectory.touchdown + 1e-9)[-1])
     swinging = (trajectory.t >= trajectory.liftoff) & (trajectory.t <= trajectory.touchdown + 1e-9)
     swing_err = np.linalg.norm(swing_sole - trajectory.swing_target, axis=1)[swinging]
     after = trajectory.support == 1

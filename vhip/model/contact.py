@@ -28,6 +28,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _validation as check
 from ..exceptions import ProblemError
+from .polygon import shrink
 
 E_Z = np.array([0.0, 0.0, 1.0])
 E_Z.setflags(write=False)
@@ -271,6 +272,27 @@ class Contact:
             )
         return value
 
+    def shrunk(self, margin: float, field: str = "cop_margin") -> Contact:
+        """This contact with its polygon shrunk by ``margin`` [m] in its plane (every edge moved inwards).
+
+        The CoP region that keeps ``margin`` to the sole's edges; the position (the contact
+        point) and the orientation are kept. ``margin = 0`` returns the contact itself.
+
+        Raises:
+            ProblemError: A negative or non-finite margin, or one that empties the polygon
+                (naming ``field`` and the inradius, the largest margin possible).
+        """
+        value = check.nonnegative(field, margin, unit="m")
+        if value == 0.0:
+            return self
+        verts = shrink(self.vertices, value)
+        if len(verts) < 3 or _area(verts) <= 1e-12:
+            raise ProblemError(
+                field, margin, f"must be < {self.inradius * 1e3:.1f} mm, the inradius: the polygon shrunk "
+                "by it is empty",
+            )  # fmt: skip
+        return Contact(self.position, self.rotation, vertices=verts)
+
     @property
     def world_vertices(self) -> NDArray[np.float64]:
         """Polygon vertices in the world frame (k x 3) [m]."""
@@ -373,6 +395,12 @@ class Contact:
             f"Contact(position={self.position.tolist()}, "
             f"normal={np.round(self.normal, 4).tolist()}, vertices={self.vertices.tolist()})"
         )
+
+
+def _area(vertices: NDArray[np.float64]) -> float:
+    """Area [m^2] of a polygon (k x 2, counter-clockwise)."""
+    x, y = vertices[:, 0], vertices[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
 def _offset_vertices(A: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:

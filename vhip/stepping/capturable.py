@@ -23,7 +23,7 @@ from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..problem.capture_problem import ProblemLimits
 from ..problem.status import Code
-from .model import PAIR_DTYPE, check_landing, check_stance, horizontal_vertices, pair_record
+from .model import PAIR_DTYPE, check_landing, check_point_margin, check_stance, cop_vertices, pair_record
 from .verdict import batch_codes, parallel_codes
 
 
@@ -32,6 +32,9 @@ class StepSetup(NamedTuple):
 
     limits: ProblemLimits
     min_step_time: float
+    cop_margin: float = 0.0
+    """Distance [m] the takeoff CoP keeps to the stance polygon's edges (the landing CoP, the
+    landing contact's point, keeps it to the landing polygon's)."""
 
 
 PARALLEL_MIN_VERDICTS = 16
@@ -52,22 +55,30 @@ def setup(
     min_step_time: Any,
     nb_steps: Any,
     gravity: Any,
+    cop_margin: Any = 0.0,
 ) -> StepSetup:
     """Validate the parameters of a one-step problem.
 
     Raises:
         ProblemError: A bad bound, height, grid size or gravity (see
             :class:`vhip.ProblemLimits`), a rest stiffness g / z_f outside the
-            bounds, or a ``min_step_time`` outside [0, :data:`MAX_STEP_TIME`].
+            bounds, a ``min_step_time`` outside [0, :data:`MAX_STEP_TIME`], or a
+            negative ``cop_margin`` (whether it fits a contact is checked with the contact).
     """
     limits = ProblemLimits(lambda_min, lambda_max, target_height, nb_steps, gravity)
     check_rest_height(limits)
     step = check.real("min_step_time", min_step_time, low=0.0, high=MAX_STEP_TIME, unit="s")
-    return StepSetup(limits, step)
+    margin = check.real("cop_margin", cop_margin, low=0.0, high=1.0, unit="m")
+    return StepSetup(limits, step, margin)
 
 
-def landing_pairs(stance: Contact, targets: Sequence[Any], field: str = "targets") -> NDArray[Any]:
-    """The :data:`~vhip.stepping.model.PAIR_DTYPE` records of landing contacts (validated, read-only)."""
+def landing_pairs(
+    stance: Contact, targets: Sequence[Any], field: str = "targets", cop_margin: float = 0.0
+) -> NDArray[Any]:
+    """The :data:`~vhip.stepping.model.PAIR_DTYPE` records of landing contacts (validated, read-only).
+
+    Each landing contact's point, the landing CoP, must keep ``cop_margin`` [m] to its edges.
+    """
     if isinstance(targets, Contact):
         targets = [targets]
     if isinstance(targets, (str, bytes)) or not hasattr(targets, "__len__"):
@@ -76,7 +87,9 @@ def landing_pairs(stance: Contact, targets: Sequence[Any], field: str = "targets
         raise ProblemError(field, [], "needs at least one candidate foothold")
     pairs = np.zeros(len(targets), PAIR_DTYPE)
     for k, target in enumerate(targets):
-        check_landing(stance, target, field if len(targets) == 1 else f"{field}[{k}]")
+        name = field if len(targets) == 1 else f"{field}[{k}]"
+        check_landing(stance, target, name)
+        check_point_margin(target, cop_margin, name)
         pairs[k] = pair_record(stance, target)[0]
     pairs.setflags(write=False)
     return pairs
@@ -94,6 +107,7 @@ def one_step_capturable(
     min_step_time: float = 0.0,
     nb_steps: int = 10,
     gravity: float = DEFAULT_GRAVITY,
+    cop_margin: float = 0.0,
 ) -> bool:
     r"""Whether one step from ``stance`` to ``target`` can bring the CoM to rest above ``target``.
 
@@ -111,6 +125,9 @@ def one_step_capturable(
         min_step_time: Earliest landing time :math:`T \geq 0` [s].
         nb_steps: Grid size N.
         gravity: :math:`g` [m s^-2].
+        cop_margin: Distance [m] the CoP keeps to the edges: the takeoff CoP to the stance
+            polygon's (shrunk in its plane, :meth:`vhip.Contact.shrunk`), the landing CoP,
+            ``target.position``, to the target's (default 0: the model of the T-RO paper).
 
     Returns:
         True when capturable. Exact on flat ground without swing-time limit;
@@ -132,6 +149,7 @@ def one_step_capturable(
         min_step_time=min_step_time,
         nb_steps=nb_steps,
         gravity=gravity,
+        cop_margin=cop_margin,
         field="target",
         full_search=False,
     )
@@ -150,6 +168,7 @@ def one_step_codes(
     min_step_time: float = 0.0,
     nb_steps: int = 10,
     gravity: float = DEFAULT_GRAVITY,
+    cop_margin: float = 0.0,
     field: str = "targets",
     full_search: bool = True,
 ) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
@@ -173,8 +192,8 @@ def one_step_codes(
         StateError: States of the wrong shape.
     """
     check_stance(stance)
-    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
-    pairs = landing_pairs(stance, targets, field)
+    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity, cop_margin)
+    pairs = landing_pairs(stance, targets, field, data.cop_margin)
     coms = _states("com", com)
     comds = _states("comd", comd)
     if coms.shape != comds.shape:
@@ -195,7 +214,7 @@ def codes_for(
     Thread-safe. The batches over the cores run one at a time in a process (they use every core).
     """
     ensure_compiled("stepping")
-    verts = horizontal_vertices(stance)
+    verts = cop_vertices(stance, data.cop_margin)
     codes = np.empty((len(coms), len(pairs)), np.int64)
     latest = np.empty((len(coms), len(pairs)))
     args = (

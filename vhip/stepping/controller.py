@@ -33,9 +33,9 @@ With ``sequence=True`` the candidates are a contact sequence to walk: the
 controller steps to each in turn (no balancing in place before the last),
 then stops on the last one.
 
-Every returned control keeps the CoP on the contact it names (within
-:data:`COP_TOLERANCE`, projected inside otherwise) and the stiffness in
-``[lambda_min, lambda_max]``.
+Every returned control keeps the CoP on the contact it names, at least
+``cop_margin`` from its edges (within :data:`COP_TOLERANCE`, projected inside
+otherwise), and the stiffness in ``[lambda_min, lambda_max]``.
 
 The controller has state (phase, stance, swing time): one per robot, not
 thread-safe; :meth:`StepStabilizer.reset` returns it to the initial stance.
@@ -55,7 +55,7 @@ from numpy.typing import ArrayLike
 from .. import _validation as check
 from ..control.base import Controller, ControllerLimits
 from ..control.controls import Controls, Touchdown
-from ..control.stabilizer import DEFAULT_REST_TOLERANCE
+from ..control.stabilizer import DEFAULT_COP_MARGIN, DEFAULT_REST_TOLERANCE
 from ..control.stabilizer3d import Stabilizer3D
 from ..exceptions import NoSolutionFound, ProblemError
 from ..model.constants import DEFAULT_GRAVITY
@@ -64,7 +64,7 @@ from ..model.pendulum import integrate_unchecked
 from ..problem.boundedness import MAX_NB_STEPS
 from .capturable import StepSetup, codes_for, landing_pairs, setup
 from .heights import height_limits
-from .model import OVERLAP_TOLERANCE, check_stance, horizontal_vertices, polygons_overlap
+from .model import OVERLAP_TOLERANCE, check_point_margin, check_stance, horizontal_vertices, polygons_overlap
 from .plan import CRITERIA, StepPlan, StepStatus, candidate_contacts, plan_pairs
 from .verdict import FLAT_TOLERANCE
 
@@ -135,6 +135,11 @@ class StepStabilizer(Controller):
             (:func:`vhip.stepping.plan_step`). A check of the plans found, not a constraint of the
             search: the controller may then find no step where the verdict sees one
             (:class:`NoStepFound` with status ``height_limit``).
+        cop_margin: Distance [m] every CoP keeps to the edges of the foot in contact: in place
+            (:class:`vhip.control.Stabilizer3D`'s), at takeoff (the stance polygon shrunk in its
+            plane) and after landing. Each contact's point (the landing CoP) must be further than
+            this from its edges. Default 5 mm, as :class:`vhip.control.Stabilizer3D`; 0 is the
+            T-RO model of the stepping notes.
 
     Raises:
         ProblemError: A bad parameter (naming it): candidates that are not
@@ -163,9 +168,13 @@ class StepStabilizer(Controller):
         swing_refinements: Sequence[int] | None = None,
         max_height: float | None = None,
         min_height: float | None = None,
+        cop_margin: float = DEFAULT_COP_MARGIN,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
-        self._data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
+        self._data = setup(
+            target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity, cop_margin
+        )
+        margin = self._data.cop_margin
         self._heights = height_limits(self._data, self.initial_contact, min_height, max_height)
         self.dt = check.positive("dt", dt, unit="s")
         self.criterion = check.choice("criterion", criterion, CRITERIA)
@@ -176,7 +185,7 @@ class StepStabilizer(Controller):
         finer = (self._data.limits.nb_steps * m for m in self.swing_refinements)
         self._grids: tuple[StepSetup, ...] = (
             self._data,
-            *(setup(target_height, lambda_min, lambda_max, min_step_time, n, gravity) for n in finer),
+            *(setup(target_height, lambda_min, lambda_max, min_step_time, n, gravity, margin) for n in finer),
         )
         self.candidates = tuple(candidate_contacts(candidates))
         if not self.candidates:
@@ -184,10 +193,11 @@ class StepStabilizer(Controller):
         for k, cand in enumerate(self.candidates):
             if not isinstance(cand, Contact):
                 raise ProblemError(f"candidates[{k}]", cand, "must be a vhip.Contact (a foothold)")
+            check_point_margin(cand, margin, f"candidates[{k}]")  # a landing CoP, and a stance later
         if self.sequence:
             previous = contact
             for k, cand in enumerate(self.candidates):
-                landing_pairs(previous, [cand], f"candidates[{k}]")
+                landing_pairs(previous, [cand], f"candidates[{k}]", margin)
                 previous = cand
         self._stabilizer_args = dict(
             target_height=target_height,
@@ -200,6 +210,7 @@ class StepStabilizer(Controller):
             mass=mass,
             max_height=max_height,  # validated above, as Stabilizer3D validates them
             min_height=min_height,
+            cop_margin=margin,
         )
         self._stabilizers: dict[int, Stabilizer3D] = {}
         self._pairs: dict[tuple[int, ...], Any] = {}
@@ -212,6 +223,7 @@ class StepStabilizer(Controller):
             lambda_max=first.lambda_max,
             target_height_range=first.target_height_range,
             mass=first.mass,
+            cop_margin=margin,
             max_height=first.limits.max_height,
             min_height=first.limits.min_height,
         )
@@ -387,7 +399,7 @@ class StepStabilizer(Controller):
         if self.sequence and self._next + 1 < len(self.candidates):
             # walking on: land when the next step is possible from the landing contact
             following = self.candidates[self._next + 1]
-            pairs = landing_pairs(landing, [following], "candidates")
+            pairs = landing_pairs(landing, [following], "candidates", self._data.cop_margin)
             codes, _ = codes_for(landing, pairs, com[None, :], comd[None, :], self._data, full_search=False)
             return bool(codes[0, 0] == -1)
         stab = self._stabilizer(landing)
@@ -452,7 +464,7 @@ class StepStabilizer(Controller):
         key = (id(self.stance), *map(id, footholds))
         pairs = self._pairs.get(key)
         if pairs is None:  # validated once per (stance, footholds): contacts are immutable
-            pairs = self._pairs[key] = landing_pairs(self.stance, footholds, "candidates")
+            pairs = self._pairs[key] = landing_pairs(self.stance, footholds, "candidates", data.cop_margin)
         warm = self._warm_omega if len(footholds) == 1 and footholds[0] is self.target else 0.0
         plan = plan_pairs(
             self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True,
@@ -486,8 +498,9 @@ class StepStabilizer(Controller):
             touchdown = Touchdown(float(due), plan.contact, np.array(plan.cop_landing))
         self.swing_time += self.dt
         cop = plan.cop_takeoff
-        if self.stance.margin(cop) < -COP_TOLERANCE:
-            cop = self.stance.project_inside(cop)
+        margin = self._data.cop_margin
+        if self.stance.margin(cop) < margin - COP_TOLERANCE:
+            cop = self.stance.project_inside(cop, margin)
         lam = min(max(plan.lambda_i, self.lambda_min), self.lambda_max)
         solution = plan.solution
         controls = Controls(

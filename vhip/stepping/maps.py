@@ -24,7 +24,7 @@ from ..exceptions import ProblemError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from .capturable import codes_for, setup
-from .model import PAIR_DTYPE, check_stance, horizontal_vertices
+from .model import PAIR_DTYPE, check_point_margin, check_stance, cop_vertices, horizontal_vertices
 
 OVERLAP = -100
 """Code of a grid foothold that overlaps the stance foot (not a step)."""
@@ -132,6 +132,7 @@ def foothold_map(
     nb_steps: int = 10,
     gravity: float = DEFAULT_GRAVITY,
     full_search: bool = True,
+    cop_margin: float = 0.0,
 ) -> FootholdMap:
     """One-step capturability of a state from every foothold of ``grid`` (batched compiled verdicts).
 
@@ -139,7 +140,8 @@ def foothold_map(
     latest step time (:attr:`FootholdMap.latest`, drawn by the map figure); False stops each
     verdict at the first plan that steps late enough, or at the proof that none does
     (:mod:`vhip.stepping.bound`): the same verdicts, much faster, and ``latest`` then only a step
-    time >= ``min_step_time``, or an upper bound below it.
+    time >= ``min_step_time``, or an upper bound below it. ``cop_margin`` [m]: as in
+    :func:`vhip.stepping.plan_step` (the takeoff CoP keeps it to the stance polygon's edges).
 
     Raises:
         ProblemError: Bad parameters or grid (naming the field).
@@ -149,7 +151,9 @@ def foothold_map(
     full = check.boolean("full_search", full_search)
     if not isinstance(grid, FootholdGrid):
         raise ProblemError("grid", grid, "must be a vhip.stepping.maps.FootholdGrid")
-    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
+    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity, cop_margin)
+    check_point_margin(grid.template(), data.cop_margin, "the grid's foothold")
+    cop_vertices(stance, data.cop_margin)  # raises if the margin empties the stance polygon
     c = check.vector3("com", com)[None, :]
     v = check.vector3("comd", comd)[None, :]
     points = grid.points()

@@ -54,6 +54,7 @@ kernels read; :mod:`vhip.stepping.verdict` has the verdicts.
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any
 
@@ -176,6 +177,32 @@ def horizontal_vertices(contact: Contact) -> NDArray[np.float64]:
     return verts
 
 
+@functools.lru_cache(maxsize=256)
+def cop_vertices(stance: Contact, cop_margin: float = 0.0) -> NDArray[np.float64]:
+    """:func:`horizontal_vertices` of the stance polygon shrunk by ``cop_margin`` [m] in its plane
+    (:meth:`vhip.Contact.shrunk`): where the takeoff CoP may go.
+
+    Contacts are immutable, so the result is cached per contact and margin (thread-safe).
+
+    Raises:
+        ProblemError: A margin that empties the polygon.
+    """
+    return horizontal_vertices(stance.shrunk(cop_margin))
+
+
+def check_point_margin(contact: Contact, cop_margin: float, field: str) -> None:
+    """Raise unless a landing contact's point (the CoP after the step) keeps ``cop_margin`` > 0 [m] to its
+    edges (a margin of 0 asks nothing: the T-RO model)."""
+    if cop_margin <= 0.0:
+        return
+    room = contact.margin(contact.position)
+    if cop_margin >= room:
+        raise ProblemError(
+            "cop_margin", cop_margin, f"must be < {room * 1e3:.1f} mm, the distance from {field}'s contact "
+            "point (the CoP after the step) to its nearest edge",
+        )  # fmt: skip
+
+
 def pair_record(stance: Contact, landing: Contact) -> NDArray[Any]:
     """The read-only :data:`PAIR_DTYPE` record of a (stance, landing) pair."""
     record = np.zeros(1, PAIR_DTYPE)
@@ -245,7 +272,9 @@ __all__ = [
     "OVERLAP_TOLERANCE",
     "PAIR_DTYPE",
     "check_landing",
+    "check_point_margin",
     "check_stance",
+    "cop_vertices",
     "height_change",
     "horizontal_vertices",
     "hull_rows",

@@ -51,7 +51,7 @@ from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
 from ..solvers.dedicated.kernel import MAX_ITERATIONS
 from .capturable import StepSetup, landing_pairs, setup
 from .heights import height_excess, height_limits, step_height_range
-from .model import check_stance, horizontal_vertices
+from .model import check_stance, cop_vertices
 from .plan_kernel import StepKernelResult, plan_pair
 from .verdict import SWING_TIME_TOO_LONG
 
@@ -243,6 +243,7 @@ def plan_step(
     max_iterations: int = MAX_ITERATIONS,
     max_height: float | None = None,
     min_height: float | None = None,
+    cop_margin: float = 0.0,
 ) -> StepPlan:
     """Choose a foothold among ``candidates`` and plan one step to it (module docstring).
 
@@ -260,6 +261,10 @@ def plan_step(
         max_height, min_height: CoM height limits [m] above the contact in use along the plan
             (None: none; module docstring). ``max_height`` must be at least ``target_height``,
             ``min_height`` at most.
+        cop_margin: Distance [m] the CoP keeps to the edges: the takeoff CoP to the stance
+            polygon's (shrunk in its plane, :meth:`vhip.Contact.shrunk`), the landing CoP, each
+            candidate's point, to its polygon's (default 0: the T-RO model;
+            :class:`vhip.StepStabilizer` keeps 5 mm, as :class:`vhip.Stabilizer3D`).
 
     Returns:
         A :class:`StepPlan`; ``found=False`` with a status when no foothold works.
@@ -271,11 +276,11 @@ def plan_step(
         StateError: A CoM state that is not two finite 3-vectors.
     """
     check_stance(stance)
-    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity)
+    data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity, cop_margin)
     criterion = check.choice("criterion", criterion, CRITERIA)
     iters = check.integer("max_iterations", max_iterations, low=1, high=100_000)
     contacts = candidate_contacts(candidates)
-    pairs = landing_pairs(stance, contacts, "candidates")
+    pairs = landing_pairs(stance, contacts, "candidates", data.cop_margin)
     c = check.vector3("com", com)
     v = check.vector3("comd", comd)
     heights = height_limits(data, stance, min_height, max_height)
@@ -303,7 +308,7 @@ def plan_pairs(
     """
     ensure_compiled("stepping")
     start = time.perf_counter()
-    verts = horizontal_vertices(stance)
+    verts = cop_vertices(stance, data.cop_margin)
     limits = data.limits
     n = limits.nb_steps
     best: tuple[float, int, StepKernelResult, NDArray[np.float64]] | None = None
