@@ -311,6 +311,11 @@ class Contact:
         """
         return float(np.min(self._b - self._A @ self.local_coordinates(point)))
 
+    def margin_unchecked(self, point: NDArray[np.float64]) -> float:
+        """:meth:`margin` of a point known to be a finite 3-vector (no validation: a control loop's path)."""
+        q = self.rotation[:, :2].T @ (point - self.position)
+        return float(np.min(self._b - self._A @ q))
+
     def contains(self, point: ArrayLike, margin: float = 0.0) -> bool:
         """Whether a point's projection is inside the polygon by at least ``margin`` [m] (may be < 0)."""
         return self.margin(point) >= check.real("margin", margin, unit="m", error=ProblemError)

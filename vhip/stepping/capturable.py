@@ -8,6 +8,7 @@ a bang-bang profile family for a minimum swing time (tolerances there).
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from typing import Any, NamedTuple
 
@@ -79,6 +80,7 @@ def landing_pairs(
 
     Each landing contact's point, the landing CoP, must keep ``cop_margin`` [m] to its edges.
     """
+    check_stance(stance)
     if isinstance(targets, Contact):
         targets = [targets]
     if isinstance(targets, (str, bytes)) or not hasattr(targets, "__len__"):
@@ -88,11 +90,19 @@ def landing_pairs(
     pairs = np.zeros(len(targets), PAIR_DTYPE)
     for k, target in enumerate(targets):
         name = field if len(targets) == 1 else f"{field}[{k}]"
-        check_landing(stance, target, name)
-        check_point_margin(target, cop_margin, name)
-        pairs[k] = pair_record(stance, target)[0]
+        if not isinstance(target, Contact):
+            check_landing(stance, target, name)  # raises, naming the field
+        pairs[k] = _checked_pair(stance, target, cop_margin, name)[0]
     pairs.setflags(write=False)
     return pairs
+
+
+@functools.lru_cache(maxsize=1024)
+def _checked_pair(stance: Contact, target: Contact, cop_margin: float, field: str) -> NDArray[Any]:
+    """The validated pair record of one step (kept per pair: contacts are immutable; thread-safe)."""
+    check_landing(stance, target, field)
+    check_point_margin(target, cop_margin, field)
+    return pair_record(stance, target)
 
 
 def one_step_capturable(

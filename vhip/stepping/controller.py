@@ -214,6 +214,7 @@ class StepStabilizer(Controller):
         )
         self._stabilizers: dict[int, Stabilizer3D] = {}
         self._pairs: dict[tuple[int, ...], Any] = {}
+        self._stairs: dict[tuple[int, int], bool] = {}  # contacts are immutable: keyed by identity
         self._reachable: dict[int, list[Contact]] = {}
         first = self._stabilizer(contact)
         self.contact = contact
@@ -384,8 +385,14 @@ class StepStabilizer(Controller):
             self._landed = False
 
     def _height_change(self, landing: Contact | None) -> bool:
-        """Whether the landing point is off the stance plane (a stair)."""
-        return landing is not None and abs(self.stance.height_above(landing.position)) > FLAT_TOLERANCE
+        """Whether the landing point is off the stance plane (a stair); kept per (stance, landing) pair."""
+        if landing is None:
+            return False
+        key = (id(self.stance), id(landing))
+        stair = self._stairs.get(key)
+        if stair is None:
+            stair = self._stairs[key] = abs(self.stance.height_above(landing.position)) > FLAT_TOLERANCE
+        return stair
 
     def _can_land(self, com: Any, comd: Any, landing: Contact) -> bool:
         """Whether the stabilizer of ``landing`` has a plan now and one cycle ahead (then land now).
@@ -399,7 +406,7 @@ class StepStabilizer(Controller):
         if self.sequence and self._next + 1 < len(self.candidates):
             # walking on: land when the next step is possible from the landing contact
             following = self.candidates[self._next + 1]
-            pairs = landing_pairs(landing, [following], "candidates", self._data.cop_margin)
+            pairs = self._pairs_of(landing, [following])
             codes, _ = codes_for(landing, pairs, com[None, :], comd[None, :], self._data, full_search=False)
             return bool(codes[0, 0] == -1)
         stab = self._stabilizer(landing)
@@ -459,12 +466,18 @@ class StepStabilizer(Controller):
             plan = self._plan([self.target], com, comd, self._remaining([self.target]))
         return plan
 
+    def _pairs_of(self, stance: Contact, footholds: Sequence[Contact]) -> Any:
+        """The validated pair records of steps from ``stance``, once per (stance, footholds): contacts are
+        immutable."""
+        key = (id(stance), *map(id, footholds))
+        pairs = self._pairs.get(key)
+        if pairs is None:
+            pairs = self._pairs[key] = landing_pairs(stance, footholds, "candidates", self._data.cop_margin)
+        return pairs
+
     def _plan(self, footholds: list[Contact], com: Any, comd: Any, min_step_time: float) -> StepPlan:
         data = self._grids[self._level]._replace(min_step_time=min_step_time)
-        key = (id(self.stance), *map(id, footholds))
-        pairs = self._pairs.get(key)
-        if pairs is None:  # validated once per (stance, footholds): contacts are immutable
-            pairs = self._pairs[key] = landing_pairs(self.stance, footholds, "candidates", data.cop_margin)
+        pairs = self._pairs_of(self.stance, footholds)
         warm = self._warm_omega if len(footholds) == 1 and footholds[0] is self.target else 0.0
         plan = plan_pairs(
             self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True,
@@ -499,7 +512,7 @@ class StepStabilizer(Controller):
         self.swing_time += self.dt
         cop = plan.cop_takeoff
         margin = self._data.cop_margin
-        if self.stance.margin(cop) < margin - COP_TOLERANCE:
+        if self.stance.margin_unchecked(cop) < margin - COP_TOLERANCE:
             cop = self.stance.project_inside(cop, margin)
         lam = min(max(plan.lambda_i, self.lambda_min), self.lambda_max)
         solution = plan.solution
