@@ -48,6 +48,7 @@ def test_step_too_fast_exits_1(capsys):
         ["step", "--max-height", "0.5"],  # below the rest height 0.8 m
         ["step", "--min-height", "0.9"],
         ["step", "--cop-margin", "-0.001"],
+        ["step", "--max-leg-length", "0.5"],  # shorter than the leg at rest, 0.8 m
         ["step", "--cop-margin", "0.07"],  # more than the foot's inradius, 6 cm
     ],
 )
@@ -89,6 +90,15 @@ def test_cop_margin_is_kept_and_lowers_the_limit(capsys):
     assert "one-step verdict   no" in capsys.readouterr().out
     assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--cop-margin", "0.005"]) == 0
     assert "CoP margin         5.00 mm" in capsys.readouterr().out
+
+
+def test_max_leg_length_bounds_the_step(capsys):
+    """At 0.9 m/s with a 0.3 s swing the stance leg stretches to 0.89 m before touchdown."""
+    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-leg-length", "0.86"]) == 1
+    out = capsys.readouterr().out
+    assert "(reach_limit)" in out and "reaches 0.890 m from the stance contact's point" in out
+    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-leg-length", "0.95"]) == 0
+    assert "came to rest       yes" in capsys.readouterr().out
 
 
 def test_grid_of_candidates(capsys):

@@ -38,8 +38,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--distance",
         type=number(-MAX_REACH, MAX_REACH),
         default=0.45,
-        help=f"step length d [m], negative for a step back (|d| at most {MAX_REACH:g}: leg reach is not "
-        "modelled; the feet, 0.24 m long, may not overlap)",
+        help=f"step length d [m], negative for a step back (|d| at most {MAX_REACH:g}; the feet, 0.24 m "
+        "long, may not overlap; --max-leg-length bounds the leg)",
     )
     scene.add_argument(
         "--rise", type=number(-MAX_REACH, MAX_REACH), default=0.0, help="height of the foothold [m] (stairs)"
@@ -94,6 +94,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=number(0.0, 0.8),
         default=None,
         help="lowest CoM height above the contact in use [m] (default: none; at most the rest height)",
+    )
+    ctl.add_argument(
+        "--max-leg-length",
+        type=number(0.8, 100.0),
+        default=None,
+        help="largest distance from the CoM to the point of the foot in contact along every step plan [m] "
+        "(default: none; at least the rest height, 0.8 m)",
     )
     ctl.add_argument(
         "--cop-margin",
@@ -233,7 +240,8 @@ def run(args: argparse.Namespace) -> int:
     controller = StepStabilizer(
         stance, candidates, min_step_time=args.min_step_time, dt=args.dt, nb_steps=args.nb_steps,
         criterion=args.criterion, sequence=walk, swing_refinements=args.swing_refinements,
-        max_height=args.max_height, min_height=args.min_height, cop_margin=args.cop_margin, **limits,
+        max_height=args.max_height, min_height=args.min_height, cop_margin=args.cop_margin,
+        max_leg_length=args.max_leg_length, **limits,
     )  # fmt: skip
     if not walk:
         try:

@@ -77,6 +77,114 @@ def segment_height_range(
     return min(low, z_end), max(high, z_end), z_end, v_end
 
 
+@jit(inline="always")
+def _distance(P, Q, E, x) -> float:
+    """:math:`|P x + Q / x + E|` [m]."""
+    total = 0.0
+    for i in range(3):
+        d = P[i] * x + Q[i] / x + E[i]
+        total += d * d
+    return math.sqrt(total)
+
+
+@jit(inline="always")
+def _quartic(a, b, c, d, x) -> tuple[float, float]:
+    """:math:`a x^4 + b x^3 + c x - d` and its derivative."""
+    return ((a * x + b) * x * x + c) * x - d, (4.0 * a * x + 3.0 * b) * x * x + c
+
+
+@jit
+def _bisect_root(a, b, c, d, lo, hi, derivative) -> float:
+    """Root in [lo, hi] of the quartic (or of its derivative), which changes sign there (bisection)."""
+    f_lo = _quartic(a, b, c, d, lo)[1 if derivative else 0]
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:
+            break
+        f_mid = _quartic(a, b, c, d, mid)[1 if derivative else 0]
+        if (f_mid < 0.0) == (f_lo < 0.0):
+            lo, f_lo = mid, f_mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+@jit
+def segment_max_distance(com, comd, cop, point, lambda_, gravity, duration) -> float:
+    r"""Largest distance [m] from ``point`` to the CoM over ``duration`` [s], constant CoP and stiffness.
+
+    Eq. (1), :math:`\ddot{\mathbf{c}} = \lambda (\mathbf{c} - \mathbf{r}) + \mathbf{g}`:
+    with :math:`\omega = \sqrt{\lambda}`, :math:`X = e^{\omega t}` and
+    :math:`\mathbf{u} = \mathbf{c} - \mathbf{r} - (g / \lambda) \mathbf{e}_z
+    = \mathbf{P} X + \mathbf{Q} / X`, where :math:`\mathbf{P}, \mathbf{Q} =
+    (\mathbf{u}_0 \pm \dot{\mathbf{c}}_0 / \omega) / 2`, the distance to
+    :math:`\mathbf{q}` is :math:`d = |\mathbf{P} X + \mathbf{Q} / X + \mathbf{E}|`
+    with :math:`\mathbf{E} = \mathbf{r} - \mathbf{q} + (g / \lambda)
+    \mathbf{e}_z`. Its stationary points are the roots of the quartic
+
+    .. math::
+
+        \frac{X^3}{2} \frac{d (d^2)}{dX} = |\mathbf{P}|^2 X^4 + (\mathbf{P} \cdot \mathbf{E}) X^3
+        - (\mathbf{Q} \cdot \mathbf{E}) X - |\mathbf{Q}|^2,
+
+    whose second derivative :math:`6 X (2 |\mathbf{P}|^2 X + \mathbf{P} \cdot \mathbf{E})` has at
+    most one positive root: the quartic is monotone on at most three pieces of
+    :math:`[1, e^{\omega \tau}]`, where bisection finds its roots (exact to rounding).
+    ``duration = inf``: the bounded tail of a plan at rest (:math:`\mathbf{P} = 0`), the largest of
+    the start and the limit :math:`|\mathbf{E}|` (:math:`d^2` is convex in :math:`1 / X`).
+
+    Args:
+        com, comd: CoM position [m] and velocity [m/s] at the start (world frame).
+        cop: CoP :math:`\mathbf{r}` [m]; point: :math:`\mathbf{q}` [m].
+        lambda_: Stiffness [s^-2] (> 0); gravity: :math:`g` [m s^-2]; duration: [s] (may be inf).
+    """
+    w = math.sqrt(lambda_)
+    P = np.empty(3)
+    Q = np.empty(3)
+    E = np.empty(3)
+    for i in range(3):
+        rest = gravity / lambda_ if i == 2 else 0.0
+        u = com[i] - cop[i] - rest
+        P[i] = 0.5 * (u + comd[i] / w)
+        Q[i] = 0.5 * (u - comd[i] / w)
+        E[i] = cop[i] - point[i] + rest
+    start = _distance(P, Q, E, 1.0)
+    if duration == math.inf:
+        limit = math.sqrt(E[0] * E[0] + E[1] * E[1] + E[2] * E[2])
+        tail = math.sqrt((Q[0] + E[0]) ** 2 + (Q[1] + E[1]) ** 2 + (Q[2] + E[2]) ** 2)
+        return max(tail, limit)
+    end = math.exp(w * duration)
+    best = max(start, _distance(P, Q, E, end))
+    a = P[0] * P[0] + P[1] * P[1] + P[2] * P[2]
+    b = P[0] * E[0] + P[1] * E[1] + P[2] * E[2]
+    c = -(Q[0] * E[0] + Q[1] * E[1] + Q[2] * E[2])
+    d = Q[0] * Q[0] + Q[1] * Q[1] + Q[2] * Q[2]
+    cuts = np.empty(5)
+    count = 0
+    cuts[count] = 1.0
+    count += 1
+    if a > 0.0 and b < 0.0 and 1.0 < -b / (2.0 * a) < end:
+        cuts[count] = -b / (2.0 * a)  # where the quartic's derivative turns
+        count += 1
+    cuts[count] = end
+    count += 1
+    pieces = np.empty(7)
+    m = 0
+    for k in range(count - 1):  # split further where the derivative vanishes: the quartic is monotone between
+        pieces[m] = cuts[k]
+        m += 1
+        lo, hi = cuts[k], cuts[k + 1]
+        if (_quartic(a, b, c, d, lo)[1] < 0.0) != (_quartic(a, b, c, d, hi)[1] < 0.0):
+            pieces[m] = _bisect_root(a, b, c, d, lo, hi, True)
+            m += 1
+    pieces[m] = end
+    for k in range(m):
+        lo, hi = pieces[k], pieces[k + 1]
+        if (_quartic(a, b, c, d, lo)[0] < 0.0) != (_quartic(a, b, c, d, hi)[0] < 0.0):
+            best = max(best, _distance(P, Q, E, _bisect_root(a, b, c, d, lo, hi, False)))
+    return best
+
+
 @jit
 def plan_height_range(
     phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, zbar: float, zbar_deriv: float, gravity: float
@@ -112,7 +220,15 @@ def _warmup() -> None:
     phi = phi_from_lambdas(lambdas, np.ascontiguousarray(delta))
     out = np.empty(3)
     switch_times_into(phi, lambdas, np.ascontiguousarray(s), out)
+    state = np.array([0.0, 0.0, 0.8])
+    segment_max_distance(state, state, np.zeros(3), np.zeros(3), 12.0, 9.81, 0.1)
     plan_height_range(phi, lambdas, np.ascontiguousarray(s), 0.8, 0.1, 9.81)
 
 
-__all__ = ["plan_height_range", "segment_duration", "segment_height_range", "switch_times_into"]
+__all__ = [
+    "plan_height_range",
+    "segment_duration",
+    "segment_height_range",
+    "segment_max_distance",
+    "switch_times_into",
+]

@@ -63,7 +63,7 @@ from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
 from ..problem.boundedness import MAX_NB_STEPS
 from .capturable import StepSetup, codes_for, landing_pairs, setup
-from .heights import height_limits
+from .heights import plan_bounds
 from .model import OVERLAP_TOLERANCE, check_point_margin, check_stance, horizontal_vertices, polygons_overlap
 from .plan import CRITERIA, StepPlan, StepStatus, candidate_contacts, plan_pairs
 from .verdict import FLAT_TOLERANCE
@@ -140,6 +140,11 @@ class StepStabilizer(Controller):
             plane) and after landing. Each contact's point (the landing CoP) must be further than
             this from its edges. Default 5 mm, as :class:`vhip.control.Stabilizer3D`; 0 is the
             T-RO model of the stepping notes.
+        max_leg_length: Largest distance [m] from the CoM to the point of the contact in use along
+            every step plan (None: none), as :func:`vhip.stepping.plan_step` checks it: a plan that
+            stretches a leg further is refused (:class:`NoStepFound` with status ``reach_limit``
+            when every one is). Not a constraint of the in-place stabilizers (``max_height`` bounds
+            their CoM height).
 
     Raises:
         ProblemError: A bad parameter (naming it): candidates that are not
@@ -169,13 +174,14 @@ class StepStabilizer(Controller):
         max_height: float | None = None,
         min_height: float | None = None,
         cop_margin: float = DEFAULT_COP_MARGIN,
+        max_leg_length: float | None = None,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(
             target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity, cop_margin
         )
         margin = self._data.cop_margin
-        self._heights = height_limits(self._data, self.initial_contact, min_height, max_height)
+        self._bounds = plan_bounds(self._data, self.initial_contact, min_height, max_height, max_leg_length)
         self.dt = check.positive("dt", dt, unit="s")
         self.criterion = check.choice("criterion", criterion, CRITERIA)
         self.sequence = check.boolean("sequence", sequence)
@@ -481,7 +487,7 @@ class StepStabilizer(Controller):
         warm = self._warm_omega if len(footholds) == 1 and footholds[0] is self.target else 0.0
         plan = plan_pairs(
             self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True,
-            warm_omega=warm, heights=self._heights,
+            warm_omega=warm, bounds=self._bounds,
         )  # fmt: skip
         # a binding swing-time limit: the next cycle refines the latest step from this omega_i
         self._warm_omega = plan.omega_i if plan.status is StepStatus.FEASIBLE else 0.0

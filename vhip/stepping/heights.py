@@ -1,4 +1,4 @@
-r"""CoM height along a one-step plan: its lowest and highest value above the contact in use (exact).
+r"""CoM height and leg lengths along a one-step plan: its extremes above the contact in use (exact).
 
 Before touchdown the height :math:`\bar{z}` is measured above the stance plane, after it above the
 landing contact's plane, each as Eq. (7) (the vertical distance to the plane). On a segment of
@@ -6,33 +6,49 @@ constant stiffness it moves as the 1-D pendulum :math:`\ddot{\bar{z}} = \lambda 
 whatever the CoP on that plane (:func:`vhip.model.pendulum.vertical_step`), so its extremes on the
 segment are closed-form (:func:`vhip.problem.timing.segment_height_range`). The CoM state is
 integrated exactly (Eq. 1, constant CoP and stiffness on each piece) to the touchdown, where the
-reference plane changes. :class:`vhip.stepping.StepPlan` ``.height_range`` and the planner's
-``max_height`` / ``min_height`` use it.
+reference plane changes. The distance from the CoM to the point of the contact in use (the
+stance point until touchdown, the landing point from it on: the legs' lengths) has its closed-form
+maximum on each piece too (:func:`vhip.problem.timing.segment_max_distance`).
+:class:`vhip.stepping.StepPlan` ``.height_range`` / ``.leg_lengths`` and the planner's
+``max_height`` / ``min_height`` / ``max_leg_length`` use it.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _validation as check
 from .._jit import jit, warmup
 from ..control.stabilizer import check_robot_limits
+from ..exceptions import ProblemError
 from ..model.contact import Contact
 from ..model.frame import height_above_surface
 from ..model.pendulum import step_coefficients
-from ..problem.timing import segment_duration, segment_height_range
+from ..problem.timing import segment_duration, segment_height_range, segment_max_distance
 from .capturable import StepSetup
 from .plan_kernel import StepKernelResult
 
 
 @jit
-def step_height_range(
-    com, comd, phi, lambdas, s, step_time, takeoff, stance_normal, landing, landing_normal, gravity
-) -> tuple[float, float]:
-    r"""Lowest and highest CoM height [m] above the contact in use along a one-step plan, for t >= 0.
+def step_extents(
+    com,
+    comd,
+    phi,
+    lambdas,
+    s,
+    step_time,
+    takeoff,
+    stance_normal,
+    stance_point,
+    landing,
+    landing_normal,
+    gravity,
+) -> tuple[float, float, float, float]:
+    r"""CoM height range and leg lengths along a one-step plan, for t >= 0 (exact).
 
     Args:
         com, comd: CoM position [m] and velocity [m/s] now, world frame.
@@ -40,8 +56,15 @@ def step_height_range(
         s: Grid points (N + 1).
         step_time: Touchdown time [s] from now.
         takeoff, stance_normal: CoP on the stance plane until touchdown [m] and the plane's normal.
+        stance_point: The stance contact's point [m] (its leg's end).
         landing, landing_normal: CoP after touchdown (the landing contact point) [m] and its normal.
         gravity: :math:`g` [m s^-2].
+
+    Returns:
+        ``(low, high, stance_leg, landing_leg)`` [m]: the lowest and highest CoM height above the
+        contact in use, the largest distance from the CoM to ``stance_point`` until touchdown
+        and to ``landing`` from touchdown on (:func:`vhip.problem.timing.segment_max_distance`; -1
+        for a leg not in contact: a step now has no stance phase).
     """
     n = lambdas.shape[0]
     c = com.copy()
@@ -50,6 +73,7 @@ def step_height_range(
     landed = not step_time > 0.0
     low = math.inf
     high = -math.inf
+    legs = np.array([-1.0, -1.0])  # stance, landing
     for k in range(n):
         j = n - 1 - k
         lam = lambdas[j]
@@ -60,9 +84,12 @@ def step_height_range(
                 piece = step_time - now
             p = landing if landed else takeoff
             nrm = landing_normal if landed else stance_normal
+            leg = 1 if landed else 0
+            reach = segment_max_distance(c, v, p, landing if landed else stance_point, lam, gravity, piece)
+            legs[leg] = max(legs[leg], reach)
             zbar = height_above_surface(c[0] - p[0], c[1] - p[1], c[2] - p[2], nrm[0], nrm[1], nrm[2])
             if piece == math.inf:  # the rest tail converges monotonically to g / lambda_0
-                return min(low, zbar, gravity / lam), max(high, zbar, gravity / lam)
+                return min(low, zbar, gravity / lam), max(high, zbar, gravity / lam), legs[0], legs[1]
             zd = height_above_surface(v[0], v[1], v[2], nrm[0], nrm[1], nrm[2])
             seg_low, seg_high, _, _ = segment_height_range(zbar, zd, lam, gravity, piece)
             low = min(low, seg_low)
@@ -79,24 +106,85 @@ def step_height_range(
                 landed = True
             if left <= 0.0:
                 break
+    return low, high, legs[0], legs[1]
+
+
+@jit
+def step_height_range(
+    com, comd, phi, lambdas, s, step_time, takeoff, stance_normal, landing, landing_normal, gravity
+) -> tuple[float, float]:
+    r"""Lowest and highest CoM height [m] above the contact in use along a one-step plan, for t >= 0.
+
+    The first two values of :func:`step_extents` (arguments alike, without the stance point).
+    """
+    low, high, _, _ = step_extents(
+        com, comd, phi, lambdas, s, step_time, takeoff, stance_normal, takeoff, landing, landing_normal,
+        gravity,
+    )  # fmt: skip
     return low, high
+
+
+class PlanBounds(NamedTuple):
+    """Validated limits every one-step plan is checked against (:func:`plan_bounds`) [m]."""
+
+    min_height: float
+    """Lowest CoM height above the contact in use (-inf: none)."""
+    max_height: float
+    """Highest CoM height above the contact in use (inf: none)."""
+    max_leg_length: float
+    """Largest distance from the CoM to the point of a contact in use (inf: none)."""
+
+
+def plan_bounds(
+    data: StepSetup, stance: Contact, min_height: Any, max_height: Any, max_leg_length: Any = None
+) -> PlanBounds | None:
+    """Validated :class:`PlanBounds` (a missing limit is infinite), or None when none is given.
+
+    Raises:
+        ProblemError: Height limits that exclude the target height, a leg length shorter than it,
+            or values that are not real numbers (naming the field).
+    """
+    _, low, high = check_robot_limits(data.limits, stance, None, min_height, max_height)
+    if max_leg_length is not None:
+        top = data.limits.target_height_range[1]
+        max_leg_length = check.real("max_leg_length", max_leg_length, high=100.0, unit="m")
+        if max_leg_length < top:
+            raise ProblemError(
+                "max_leg_length", max_leg_length, f"must be >= the target height {top:g} m (the leg at rest)"
+            )
+    if low is None and high is None and max_leg_length is None:
+        return None
+    return PlanBounds(
+        -math.inf if low is None else low,
+        math.inf if high is None else high,
+        math.inf if max_leg_length is None else max_leg_length,
+    )
 
 
 def height_limits(
     data: StepSetup, stance: Contact, min_height: Any, max_height: Any
 ) -> tuple[float, float] | None:
-    """Validated ``(min_height, max_height)`` [m] (-inf / inf for a missing one), or None for neither.
-
-    Raises:
-        ProblemError: Limits that exclude the target height, or not real numbers (naming the field).
-    """
-    _, low, high = check_robot_limits(data.limits, stance, None, min_height, max_height)
-    if low is None and high is None:
-        return None
-    return (-math.inf if low is None else low, math.inf if high is None else high)
+    """Validated ``(min_height, max_height)`` [m] (-inf / inf for a missing one), or None for neither."""
+    bounds = plan_bounds(data, stance, min_height, max_height)
+    return None if bounds is None else (bounds.min_height, bounds.max_height)
 
 
-def height_excess(
+class Excess(NamedTuple):
+    """How far a plan leaves its :class:`PlanBounds` [m] (<= 0: within), and the values that do."""
+
+    height: float
+    """Excess of the CoM height over its limits."""
+    height_value: float
+    """The end of the plan's height range nearer to breaking them [m]."""
+    leg: float
+    """Excess of the longer leg over ``max_leg_length``."""
+    leg_value: float
+    """That leg's largest length [m]."""
+    landing_leg: bool
+    """Whether the longer leg is the landing one (else the stance one)."""
+
+
+def plan_excess(
     com: NDArray[np.float64],
     comd: NDArray[np.float64],
     out: NDArray[np.float64],
@@ -104,18 +192,21 @@ def height_excess(
     stance: Contact,
     contact: Contact,
     limits: Any,
-    heights: tuple[float, float],
-) -> tuple[float, float]:
-    """How far [m] a candidate's plan leaves the height limits (<= 0: within), and the end of its
-    height range that does."""
+    bounds: PlanBounds,
+) -> Excess:
+    """:class:`Excess` of a candidate's plan (one :func:`step_extents` for every limit)."""
     n = limits.nb_steps
-    low, high = step_height_range(
+    low, high, stance_leg, landing_leg = step_extents(
         com, comd, out[: n + 1], out[n + 1 :], limits.grid[0], res.step_time,
-        np.array((res.cop_x, res.cop_y, res.cop_z)), stance.normal, contact.position, contact.normal,
-        limits.gravity,
+        np.array((res.cop_x, res.cop_y, res.cop_z)), stance.normal, stance.position, contact.position,
+        contact.normal, limits.gravity,
     )  # fmt: skip
-    over, under = high - heights[1], heights[0] - low
-    return (over, high) if over >= under else (under, low)
+    over, under = high - bounds.max_height, bounds.min_height - low
+    height, height_value = (over, high) if over >= under else (under, low)
+    leg_value = max(stance_leg, landing_leg)
+    return Excess(
+        height, height_value, leg_value - bounds.max_leg_length, leg_value, landing_leg >= stance_leg
+    )
 
 
 @warmup("one-step plan heights")
@@ -130,4 +221,12 @@ def _warmup() -> None:
     )  # fmt: skip
 
 
-__all__ = ["height_excess", "height_limits", "step_height_range"]
+__all__ = [
+    "Excess",
+    "PlanBounds",
+    "height_limits",
+    "plan_bounds",
+    "plan_excess",
+    "step_extents",
+    "step_height_range",
+]

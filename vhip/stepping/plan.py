@@ -19,12 +19,19 @@ works: the plan has ``found=False`` and a status saying why.
 
 CoM height limits (``max_height`` / ``min_height``, as
 :class:`vhip.control.Stabilizer3D` has): each candidate's plan is checked
-exactly (:func:`vhip.stepping.heights.step_height_range`: the CoM height above
+exactly (:func:`vhip.stepping.heights.step_extents`: the CoM height above
 the stance plane until touchdown, above the landing plane after it, until
 rest), and a plan that leaves the limits is not chosen (its status
 ``height_limit``). This is a check of the plan found, not a constraint of the
 search: the verdicts and maps do not know the limits, and a foothold whose
 cost-optimal plan rises too high is refused even if another profile would not.
+
+Leg length (``max_leg_length``): the same check of the distance from the CoM to
+the stance contact's point until touchdown and to the landing contact's point
+from touchdown on, until rest (:func:`vhip.stepping.heights.step_extents`,
+exact); a plan that stretches a leg further is not chosen (``reach_limit``).
+The one-step model has no leg otherwise: without it a foothold however far
+away may be chosen.
 """
 
 from __future__ import annotations
@@ -50,7 +57,7 @@ from ..problem.status import STATUS_OF_CODE, Code, SolutionStatus
 from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
 from ..solvers.dedicated.kernel import MAX_ITERATIONS
 from .capturable import StepSetup, landing_pairs, setup
-from .heights import height_excess, height_limits, step_height_range
+from .heights import Excess, PlanBounds, height_limits, plan_bounds, plan_excess, step_extents
 from .model import check_stance, cop_vertices
 from .plan_kernel import StepKernelResult, plan_pair
 from .verdict import SWING_TIME_TOO_LONG
@@ -74,6 +81,8 @@ class StepStatus(str, enum.Enum):
     """No plan: the CoM is not above the stance surface."""
     HEIGHT_LIMIT = "height_limit"
     """No foothold: plans exist, but each takes the CoM above ``max_height`` (or below ``min_height``)."""
+    REACH_LIMIT = "reach_limit"
+    """No foothold: plans exist, but each takes the CoM further than ``max_leg_length`` from a foot."""
 
     @property
     def found(self) -> bool:
@@ -197,19 +206,38 @@ class StepPlan:
             PlanError: No plan.
             StateError: A CoM state that is not two finite 3-vectors.
         """
+        low, high, _, _ = self._extents(com, comd)
+        return low, high
+
+    def leg_lengths(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, float]:
+        """Largest distance [m] from the CoM to the stance contact's point until touchdown, and to the
+        landing contact's point from touchdown on, until rest (exact; -1 for the stance leg of a step
+        taken now).
+
+        Raises:
+            PlanError: No plan.
+            StateError: A CoM state that is not two finite 3-vectors.
+        """
+        _, _, stance, landing = self._extents(com, comd)
+        return stance, landing
+
+    def _extents(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, float, float, float]:
         if not self.found or self.solution is None:
             raise PlanError(f"no step plan to follow (status {self.status.value})")
-        return _plan_heights(self, check.vector3("com", com), check.vector3("comd", comd))
+        return _plan_extents(self, check.vector3("com", com), check.vector3("comd", comd))
 
 
-def _plan_heights(plan: StepPlan, com: NDArray[np.float64], comd: NDArray[np.float64]) -> tuple[float, float]:
+def _plan_extents(
+    plan: StepPlan, com: NDArray[np.float64], comd: NDArray[np.float64]
+) -> tuple[float, float, float, float]:
+    """:func:`vhip.stepping.heights.step_extents` of a found plan from a state."""
     assert plan.solution is not None and plan.contact is not None and plan.stance is not None
     sol = plan.solution
     assert sol.phi is not None and sol.lambdas is not None
-    return step_height_range(
+    return step_extents(
         com, comd, sol.phi, sol.lambdas, np.ascontiguousarray(sol.problem.s), plan.step_time,
-        np.asarray(plan.cop_takeoff, float), plan.stance.normal, np.asarray(plan.cop_landing, float),
-        plan.contact.normal, sol.problem.gravity,
+        np.asarray(plan.cop_takeoff, float), plan.stance.normal, plan.stance.position,
+        np.asarray(plan.cop_landing, float), plan.contact.normal, sol.problem.gravity,
     )  # fmt: skip
 
 
@@ -244,6 +272,7 @@ def plan_step(
     max_height: float | None = None,
     min_height: float | None = None,
     cop_margin: float = 0.0,
+    max_leg_length: float | None = None,
 ) -> StepPlan:
     """Choose a foothold among ``candidates`` and plan one step to it (module docstring).
 
@@ -265,6 +294,9 @@ def plan_step(
             polygon's (shrunk in its plane, :meth:`vhip.Contact.shrunk`), the landing CoP, each
             candidate's point, to its polygon's (default 0: the T-RO model;
             :class:`vhip.StepStabilizer` keeps 5 mm, as :class:`vhip.Stabilizer3D`).
+        max_leg_length: Largest distance [m] from the CoM to the point of the contact in use, the
+            stance one until touchdown, the landing one from then on, until rest (None: none;
+            module docstring); at least ``target_height``.
 
     Returns:
         A :class:`StepPlan`; ``found=False`` with a status when no foothold works.
@@ -283,8 +315,8 @@ def plan_step(
     pairs = landing_pairs(stance, contacts, "candidates", data.cop_margin)
     c = check.vector3("com", com)
     v = check.vector3("comd", comd)
-    heights = height_limits(data, stance, min_height, max_height)
-    return plan_pairs(stance, contacts, pairs, c, v, data, criterion, iters, heights=heights)
+    bounds = plan_bounds(data, stance, min_height, max_height, max_leg_length)
+    return plan_pairs(stance, contacts, pairs, c, v, data, criterion, iters, bounds=bounds)
 
 
 def plan_pairs(
@@ -298,13 +330,13 @@ def plan_pairs(
     max_iterations: int = MAX_ITERATIONS,
     latest_when_binding: bool = False,
     warm_omega: float = 0.0,
-    heights: tuple[float, float] | None = None,
+    bounds: PlanBounds | None = None,
 ) -> StepPlan:
     """:func:`plan_step` on validated data (the controller's entry point).
 
     ``latest_when_binding``: with a binding swing-time limit, follow the latest-step profile (most margin);
     ``warm_omega``: start that search from this omega_i [s^-1] (0: a full search);
-    ``heights``: validated ``(min_height, max_height)`` [m] (:func:`height_limits`), or None.
+    ``bounds``: validated height and leg-length limits (:func:`vhip.stepping.heights.plan_bounds`), or None.
     """
     ensure_compiled("stepping")
     start = time.perf_counter()
@@ -315,7 +347,9 @@ def plan_pairs(
     statuses: list[str] = []
     best_latest = -1.0
     seen_swing = False
-    too_high: tuple[float, float, int] | None = None  # (excess [m], the plan's range's worse end, index)
+    refused: tuple[float, int, Excess] | None = (
+        None  # the plan that leaves its bounds least: (excess [m], index)
+    )
     for k in range(len(pairs)):
         out = np.empty(2 * n + 1)
         res = StepKernelResult._make(
@@ -348,12 +382,14 @@ def plan_pairs(
         if res.code == Code.STATE_NOT_FINITE:
             raise StateError("com", com.tolist(), "must be finite")
         if res.code in (Code.OPTIMAL, Code.FEASIBLE):
-            if heights is not None:
-                excess, worst = height_excess(com, comd, out, res, stance, contacts[k], limits, heights)
-                if excess > HEIGHT_TOLERANCE:
-                    statuses.append(StepStatus.HEIGHT_LIMIT.value)
-                    if too_high is None or excess < too_high[0]:
-                        too_high = (excess, worst, k)
+            if bounds is not None:
+                ex = plan_excess(com, comd, out, res, stance, contacts[k], limits, bounds)
+                if ex.height > HEIGHT_TOLERANCE or ex.leg > HEIGHT_TOLERANCE:
+                    kind = StepStatus.HEIGHT_LIMIT if ex.height > HEIGHT_TOLERANCE else StepStatus.REACH_LIMIT
+                    statuses.append(kind.value)
+                    excess = max(ex.height, ex.leg)
+                    if refused is None or excess < refused[0]:
+                        refused = (excess, k, ex)
                     continue
             statuses.append(
                 StepStatus.OPTIMAL.value if res.code == Code.OPTIMAL else StepStatus.FEASIBLE.value
@@ -369,18 +405,10 @@ def plan_pairs(
             statuses.append(STATUS_OF_CODE[res.code][0].value if res.code in STATUS_OF_CODE else "failure")
     elapsed = time.perf_counter() - start
     if best is None:
-        if too_high is not None:
-            assert heights is not None
-            _, worst, k = too_high
-            low, high = heights
-            side = f"above max_height {high:g} m" if worst > high else f"below min_height {low:g} m"
-            message = (
-                f"every one-step plan takes the CoM {side} (the closest, to candidate {k}, reaches "
-                f"{worst:.3f} m above its support): allow more height, or offer other footholds"
-            )
-            return _not_found(
-                stance, StepStatus.HEIGHT_LIMIT, message, elapsed, criterion, tuple(statuses), best_latest
-            )
+        if refused is not None:
+            assert bounds is not None
+            status, message = _refusal(bounds, *refused[1:])
+            return _not_found(stance, status, message, elapsed, criterion, tuple(statuses), best_latest)
         if seen_swing:
             status = StepStatus.SWING_TIME_TOO_LONG
             message = (
@@ -393,6 +421,29 @@ def plan_pairs(
         return _not_found(stance, status, message, elapsed, criterion, tuple(statuses), best_latest)
     _, k, res, out = best
     return _found(stance, contacts[k], k, res, out, data, elapsed, criterion, tuple(statuses))
+
+
+def _refusal(bounds: PlanBounds, k: int, ex: Excess) -> tuple[StepStatus, str]:
+    """Status and message when every plan leaves its bounds (``k``, ``ex``: the one leaving them least)."""
+    if ex.height > HEIGHT_TOLERANCE:
+        worst = ex.height_value
+        side = (
+            f"above max_height {bounds.max_height:g} m"
+            if worst > bounds.max_height
+            else f"below min_height {bounds.min_height:g} m"
+        )
+        message = (
+            f"every one-step plan takes the CoM {side} (the closest, to candidate {k}, reaches "
+            f"{worst:.3f} m above its support): allow more height, or offer other footholds"
+        )
+        return StepStatus.HEIGHT_LIMIT, message
+    leg = "landing" if ex.landing_leg else "stance"
+    message = (
+        f"every one-step plan takes the CoM further than max_leg_length {bounds.max_leg_length:g} m from a "
+        f"foot (the closest, to candidate {k}, reaches {ex.leg_value:.3f} m from the {leg} contact's "
+        "point): offer nearer footholds, or allow a longer leg"
+    )
+    return StepStatus.REACH_LIMIT, message
 
 
 def _score(criterion: str, res: StepKernelResult, stance: Contact, contact: Contact) -> tuple[float, float]:

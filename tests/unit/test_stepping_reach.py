@@ -1,0 +1,116 @@
+"""Leg length of one-step plans: the exact largest distance from the CoM to each foot, max_leg_length."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from helpers import STEP_LIMITS, foot
+from test_stepping_heights import CASES
+
+import vhip
+from vhip.model.pendulum import integrate_unchecked
+from vhip.problem.timing import segment_max_distance
+from vhip.simulation import simulate
+from vhip.stepping import NoStepFound, StepStabilizer
+from vhip.stepping.plan import StepStatus, plan_step
+
+KW = STEP_LIMITS
+G = 9.81
+
+
+def test_segment_max_distance_is_the_sampled_maximum():
+    """Closed form (the quartic's roots) against a 4001-point sampling of the exact motion, 300 pieces."""
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        c = rng.normal(size=3) * 0.3 + [0.0, 0.0, 0.8]
+        v = rng.normal(size=3) * 0.8
+        cop = np.array([rng.normal() * 0.1, rng.normal() * 0.1, 0.0])
+        point = rng.normal(size=3) * [0.3, 0.2, 0.05]
+        lam, duration = rng.uniform(0.1 * G, 2.0 * G), rng.uniform(0.01, 0.8)
+        exact = segment_max_distance(c, v, cop, point, lam, G, duration)
+        sampled = max(
+            np.linalg.norm(integrate_unchecked(c, v, cop, lam, t, G)[0] - point)
+            for t in np.linspace(0.0, duration, 4001)
+        )
+        assert sampled - 1e-12 <= exact <= sampled + 1e-6
+
+
+def _sampled_legs(plan, com, comd):
+    """Distances to the stance point until touchdown and to the landing point from it, 0.1 ms grid (4 s)."""
+    times = np.union1d(np.linspace(0.0, 4.0, 40001), [plan.step_time])
+    traj = plan.trajectory(com, comd, times)
+    landed = traj["support"] > 0.0
+    on_stance = ~landed | ((times == plan.step_time) & (plan.step_time > 0.0))  # touchdown: on both feet
+    to_stance = np.linalg.norm(
+        traj["com"][on_stance & (times <= plan.step_time)] - plan.stance.position, axis=1
+    )
+    to_landing = np.linalg.norm(traj["com"][landed] - plan.contact.position, axis=1)
+    return (to_stance.max() if to_stance.size else -1.0), to_landing.max()
+
+
+@pytest.mark.parametrize(("stance", "landing", "com", "comd", "step_time"), CASES)
+def test_leg_lengths_are_the_trajectorys(stance, landing, com, comd, step_time):
+    plan = plan_step(stance, [landing], com, comd, min_step_time=step_time, **KW)
+    assert plan.found
+    exact = plan.leg_lengths(com, comd)
+    sampled = _sampled_legs(plan, com, comd)
+    for e, s in zip(exact, sampled, strict=True):
+        assert s - 1e-12 <= e <= s + 1e-6  # exact: never below the sampling, and within 1e-6 m of it
+
+
+def test_max_leg_length_refuses_a_plan_and_names_the_leg():
+    stance, landing, com, comd, step_time = CASES[0]
+    kw = dict(min_step_time=step_time, **KW)
+    plan = plan_step(stance, [landing], com, comd, **kw)
+    legs = plan.leg_lengths(com, comd)
+    assert legs[0] > legs[1] > KW["target_height"]  # the stance leg stretches more before touchdown
+    assert plan_step(stance, [landing], com, comd, max_leg_length=legs[0] + 1e-6, **kw).found
+    refused = plan_step(stance, [landing], com, comd, max_leg_length=legs[0] - 1e-3, **kw)
+    assert refused.status is StepStatus.REACH_LIMIT and refused.statuses == ("reach_limit",)
+    assert f"{legs[0]:.3f} m from the stance contact's point" in refused.message
+    now = plan_step(stance, [landing], com, [1.8, 0, 0], **KW)  # a step now: only the landing leg
+    stance_leg, landing_leg = now.leg_lengths(com, [1.8, 0, 0])
+    assert now.step_time == 0.0 and stance_leg == -1.0 and landing_leg > 1.1
+
+
+def test_max_leg_length_chooses_the_nearer_foothold():
+    """The farther foothold would land later (criterion latest), but its plan stretches the leg more."""
+    stance, com, comd = foot(0.0), [0, 0, 0.8], [1.0, 0, 0]
+    near, far = foot(0.35), foot(0.60)
+    free = plan_step(stance, [near, far], com, comd, criterion="latest", **KW)
+    assert free.contact is far
+    far_leg = max(free.leg_lengths(com, comd))
+    near_leg = max(plan_step(stance, [near], com, comd, **KW).leg_lengths(com, comd))
+    assert near_leg < far_leg
+    bound = 0.5 * (near_leg + far_leg)
+    plan = plan_step(stance, [near, far], com, comd, criterion="latest", max_leg_length=bound, **KW)
+    assert plan.contact is near and plan.statuses[1] == "reach_limit"
+    assert max(plan.leg_lengths(com, comd)) <= bound
+
+
+@pytest.mark.parametrize("value", [0.7, "1", float("nan"), 1e3])
+def test_bad_max_leg_length(value):
+    for call in (
+        lambda: plan_step(foot(0.0), [foot(0.45)], [0, 0, 0.8], [1.2, 0, 0], max_leg_length=value, **KW),
+        lambda: StepStabilizer(foot(0.0), [foot(0.45)], max_leg_length=value, **KW),
+    ):
+        with pytest.raises(vhip.ProblemError) as info:
+            call()
+        assert info.value.field == "max_leg_length"
+
+
+def test_step_stabilizer_keeps_the_legs_within_max_leg_length_or_says_why():
+    """0.9 m/s, 0.3 s swing: every plan stretches the stance leg to ~0.89 m; 0.95 m lets it step."""
+    stance, target = foot(0.0), foot(0.45)
+    com, comd = np.array([0.0, 0.0, 0.8]), np.array([0.9, 0.0, 0.0])
+    controller = StepStabilizer(stance, [target], min_step_time=0.3, max_leg_length=0.95, **KW)
+    result = simulate(controller, com, comd, duration=4.0, dt=0.03, stop_at_rest=True)
+    assert result.came_to_rest and controller.steps == 1
+    touchdown = result.support_switch_times[0]
+    times = np.linspace(0.0, touchdown, 301)
+    coms = result.states_at(times)[0][:, :3]
+    assert np.linalg.norm(coms - stance.position, axis=1).max() <= 0.95  # the stance leg, as executed
+    tight = StepStabilizer(stance, [target], min_step_time=0.3, max_leg_length=0.86, **KW)
+    with pytest.raises(NoStepFound) as info:
+        tight.compute(com, comd)
+    assert info.value.plan.status is StepStatus.REACH_LIMIT and "max_leg_length 0.86 m" in str(info.value)
