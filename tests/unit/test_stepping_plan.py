@@ -94,6 +94,46 @@ def test_trajectory_comes_to_rest_above_the_landing_point():
     assert traj["support"][0] == 0.0 and traj["support"][-1] == 1.0
 
 
+@pytest.mark.parametrize(("speed", "step_time"), [(1.2, 0.0), (0.9, 0.3), (1.8, 0.0)])
+def test_trajectory_stays_at_rest_over_long_horizons(speed, step_time):
+    """After the last switch the trajectory is the convergent closed form: at 40 s it is at rest, where
+    the open-loop integration had amplified rounding to 2e6 m at 15 s (and raised at 20 s)."""
+    from vhip.model.pendulum import integrate
+
+    stance, target = foot(0.0), foot(0.45)
+    com, comd = np.array([0, 0, 0.8]), np.array([speed, 0, 0])
+    plan = plan_step(stance, [target], com, comd, min_step_time=step_time, **KW)
+    rest = target.position + np.array([0, 0, 0.8])
+    times = np.linspace(0.0, 40.0, 4001)
+    traj = plan.trajectory(com, comd, times)
+    assert np.abs(traj["com"][-1] - rest).max() < 1e-12 and np.abs(traj["comd"][-1]).max() < 1e-12
+    last = max(float(plan.solution.switch_times[-1]), plan.step_time)
+    gap = np.linalg.norm(traj["com"] - rest, axis=1)
+    assert np.all(np.diff(gap[times > last]) <= 1e-15) and np.all(gap[times > 10.0] < 1e-9)
+    # before the tail it is the exact integration, and the tail continues it smoothly
+    k = int(np.searchsorted(times, last)) + 10
+    c, v = com.astype(float), comd.astype(float)
+    for cop, lam, t0, t1 in _pieces(plan, times[k]):
+        c, v = integrate(c, v, cop, lam, t1 - t0, plan.solution.problem.gravity)
+    assert np.allclose(traj["com"][k], c, atol=1e-9) and np.allclose(traj["comd"][k], v, atol=1e-8)
+    # a state the plan does not bring to rest is integrated as it is: it diverges
+    off = plan.trajectory(com, comd + [0.05, 0, 0], np.linspace(0.0, 6.0, 61))
+    assert np.linalg.norm(off["com"][-1] - rest) > 1.0
+
+
+def _pieces(plan, t_end):
+    """(CoP, stiffness, start, end) of the plan's constant pieces up to ``t_end`` [s]."""
+    switches = list(plan.solution.switch_times)
+    lambdas = plan.solution.lambdas
+    n = len(lambdas)
+    marks = sorted({0.0, plan.step_time, t_end, *[t for t in switches if t < t_end]})
+    marks = [m for m in marks if m <= t_end]
+    for t0, t1 in zip(marks[:-1], marks[1:], strict=True):
+        k = max(i for i, t in enumerate(switches) if t <= t0)
+        cop = plan.cop_takeoff if t0 < plan.step_time else plan.cop_landing
+        yield cop, float(lambdas[n - 1 - k]), t0, t1
+
+
 def test_grid_of_candidates():
     from vhip.stepping.maps import FootholdGrid
 

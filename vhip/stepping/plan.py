@@ -36,11 +36,9 @@ away may be chosen.
 
 from __future__ import annotations
 
-import enum
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -48,197 +46,23 @@ from numpy.typing import ArrayLike, NDArray
 
 from .. import _validation as check
 from .._jit import ensure_compiled
-from ..exceptions import PlanError, ProblemError, StateError
+from ..exceptions import ProblemError, StateError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
-from ..model.pendulum import integrate, lip_capture_point
+from ..model.pendulum import lip_capture_point
 from ..problem.solution import CaptureSolution
 from ..problem.status import STATUS_OF_CODE, Code, SolutionStatus
 from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
 from ..solvers.dedicated.kernel import MAX_ITERATIONS
 from .capturable import StepSetup, landing_pairs, setup
-from .heights import Excess, PlanBounds, height_limits, plan_bounds, plan_excess, step_extents
+from .heights import Excess, PlanBounds, height_limits, plan_bounds, plan_excess
 from .model import check_stance, cop_vertices
 from .plan_kernel import StepKernelResult, plan_pair
+from .step_plan import StepPlan, StepStatus
 from .verdict import SWING_TIME_TOO_LONG
 
 CRITERIA = ("cost", "latest", "nearest")
 """Foothold criteria of :func:`plan_step`."""
-
-
-class StepStatus(str, enum.Enum):
-    """Outcome of :func:`plan_step`."""
-
-    OPTIMAL = "optimal"
-    """Found: the cost-optimal one-step plan of the chosen foothold."""
-    FEASIBLE = "feasible"
-    """Found: a plan meeting a binding swing-time limit (its cost is an upper bound of the optimum)."""
-    TOO_FAST = "too_fast"
-    """No foothold: the state cannot be brought to rest on any candidate, even stepping at once."""
-    SWING_TIME_TOO_LONG = "swing_time_too_long"
-    """No foothold: plans exist, but every one lands before the minimum swing time."""
-    BELOW_SURFACE = "below_surface"
-    """No plan: the CoM is not above the stance surface."""
-    HEIGHT_LIMIT = "height_limit"
-    """No foothold: plans exist, but each takes the CoM above ``max_height`` (or below ``min_height``)."""
-    REACH_LIMIT = "reach_limit"
-    """No foothold: plans exist, but each takes the CoM further than ``max_leg_length`` from a foot."""
-
-    @property
-    def found(self) -> bool:
-        """Whether the status comes with a plan."""
-        return self in (StepStatus.OPTIMAL, StepStatus.FEASIBLE)
-
-
-@dataclass(frozen=True)
-class StepPlan:
-    """A one-step plan (or why there is none).
-
-    Attributes:
-        found: Whether a foothold and a plan were found.
-        status: A :class:`StepStatus`.
-        message: One line saying why (with numbers when not found).
-        contact: The chosen landing contact (None when not found).
-        index: Its index among the candidates (None when not found).
-        step_time: Planned step (touchdown) time [s] from now; 0 means now.
-        step_time_range: ``(earliest, latest)`` step times [s] of the plan's
-            stiffness profile (equal when the switch ratio is fixed: height
-            change or binding limit); when not found, ``latest`` is the latest
-            step time over every plan of the best foothold, or an upper bound
-            of it when :mod:`vhip.stepping.bound` proved the failure (-1 if none).
-        cop_takeoff: CoP on the stance foot until the switch [m], world frame.
-        cop_landing: CoP after the switch: the landing contact point [m].
-        omega_i: Initial damping [s^-1].
-        lambda_i: Stiffness to apply now [s^-2].
-        alpha: Switch ratio :math:`\\alpha = \\beta / \\omega_i` (1: step now).
-        solution: The capture solution of the profile (Appendix B in time:
-            ``solution.switch_times``, ``lambda_from_t``...), a zero-step
-            problem at the plan's switch ratio.
-        cost: Cost (32) of the profile [s^-4].
-        solve_time: Wall time of the whole plan, all candidates [s].
-        criterion: How the foothold was chosen.
-        statuses: Per candidate, the status of its own plan.
-        stance: The stance contact.
-    """
-
-    found: bool
-    status: StepStatus
-    message: str
-    contact: Contact | None
-    index: int | None
-    step_time: float
-    step_time_range: tuple[float, float]
-    cop_takeoff: NDArray[np.float64] | None
-    cop_landing: NDArray[np.float64] | None
-    omega_i: float | None
-    lambda_i: float | None
-    alpha: float | None
-    solution: CaptureSolution | None
-    cost: float | None
-    solve_time: float
-    criterion: str
-    statuses: tuple[str, ...] = field(default=())
-    stance: Contact | None = None
-
-    def trajectory(self, com: ArrayLike, comd: ArrayLike, times: ArrayLike) -> dict[str, NDArray[np.float64]]:
-        """Planned CoM, CoP and stiffness over ``times`` [s] (exact pendulum integration, Appendix B).
-
-        The CoP is :attr:`cop_takeoff` before :attr:`step_time` and
-        :attr:`cop_landing` after; the stiffness is the profile's, switching
-        at ``solution.switch_times``.
-
-        Returns:
-            ``{"t", "com", "comd", "cop", "lambda", "support"}`` (``support`` is
-            0 before the switch, 1 after).
-
-        Raises:
-            PlanError: No plan, or a bad time grid.
-        """
-        if not self.found or self.solution is None:
-            raise PlanError(f"no step plan to follow (status {self.status.value})")
-        try:
-            t = check.real_array("times", times).reshape(-1)
-        except ProblemError as exc:
-            raise PlanError(str(exc)) from None
-        if t.size == 0 or not np.all(np.isfinite(t)) or np.any(t < 0.0) or np.any(np.diff(t) < 0.0):
-            raise PlanError("times: need finite, non-negative, non-decreasing times [s]")
-        c = check.vector3("com", com)
-        v = check.vector3("comd", comd)
-        assert self.cop_takeoff is not None and self.cop_landing is not None
-        switches = self.solution.switch_times
-        lambdas = self.solution.lambdas
-        assert lambdas is not None
-        n = len(lambdas)
-        marks = np.union1d(np.union1d(t, switches[switches <= t[-1]]), [min(self.step_time, t[-1])])
-        out_c = np.empty((len(t), 3))
-        out_v = np.empty((len(t), 3))
-        gravity = self.solution.problem.gravity
-        k_out = 0
-        now = 0.0
-        for mark in marks:
-            while now < mark:
-                k = int(np.clip(np.searchsorted(switches, now, side="right") - 1, 0, n - 1))
-                nxt = min(mark, switches[k + 1] if k + 1 < n else math.inf)
-                if now < self.step_time < nxt:
-                    nxt = self.step_time
-                cop = self.cop_takeoff if now < self.step_time else self.cop_landing
-                c, v = integrate(c, v, cop, float(lambdas[n - 1 - k]), nxt - now, gravity)
-                now = nxt
-            while k_out < len(t) and t[k_out] <= mark:
-                out_c[k_out], out_v[k_out] = c, v
-                k_out += 1
-        support = (t >= self.step_time).astype(float)
-        cop = np.where(support[:, None] > 0.0, self.cop_landing, self.cop_takeoff)
-        return {
-            "t": t,
-            "com": out_c,
-            "comd": out_v,
-            "cop": cop,
-            "lambda": self.solution.lambda_from_t(t),
-            "support": support,
-        }
-
-    def height_range(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, float]:
-        """Lowest and highest CoM height [m] of the plan from this state: above the stance plane until
-        touchdown, above the landing contact's plane after it, until rest (exact, Eq. (7)).
-
-        Raises:
-            PlanError: No plan.
-            StateError: A CoM state that is not two finite 3-vectors.
-        """
-        low, high, _, _ = self._extents(com, comd)
-        return low, high
-
-    def leg_lengths(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, float]:
-        """Largest distance [m] from the CoM to the stance contact's point until touchdown, and to the
-        landing contact's point from touchdown on, until rest (exact; -1 for the stance leg of a step
-        taken now).
-
-        Raises:
-            PlanError: No plan.
-            StateError: A CoM state that is not two finite 3-vectors.
-        """
-        _, _, stance, landing = self._extents(com, comd)
-        return stance, landing
-
-    def _extents(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, float, float, float]:
-        if not self.found or self.solution is None:
-            raise PlanError(f"no step plan to follow (status {self.status.value})")
-        return _plan_extents(self, check.vector3("com", com), check.vector3("comd", comd))
-
-
-def _plan_extents(
-    plan: StepPlan, com: NDArray[np.float64], comd: NDArray[np.float64]
-) -> tuple[float, float, float, float]:
-    """:func:`vhip.stepping.heights.step_extents` of a found plan from a state."""
-    assert plan.solution is not None and plan.contact is not None and plan.stance is not None
-    sol = plan.solution
-    assert sol.phi is not None and sol.lambdas is not None
-    return step_extents(
-        com, comd, sol.phi, sol.lambdas, np.ascontiguousarray(sol.problem.s), plan.step_time,
-        np.asarray(plan.cop_takeoff, float), plan.stance.normal, plan.stance.position,
-        np.asarray(plan.cop_landing, float), plan.contact.normal, sol.problem.gravity,
-    )  # fmt: skip
 
 
 def candidate_contacts(candidates: Any) -> list[Contact]:
