@@ -49,6 +49,7 @@ def test_step_too_fast_exits_1(capsys):
         ["step", "--min-height", "0.9"],
         ["step", "--cop-margin", "-0.001"],
         ["step", "--max-leg-length", "0.5"],  # shorter than the leg at rest, 0.8 m
+        ["step", "--friction", "0"],
         ["step", "--cop-margin", "0.07"],  # more than the foot's inradius, 6 cm
     ],
 )
@@ -98,6 +99,15 @@ def test_max_leg_length_bounds_the_step(capsys):
     out = capsys.readouterr().out
     assert "(reach_limit)" in out and "reaches 0.890 m from the stance contact's point" in out
     assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-leg-length", "0.95"]) == 0
+    assert "came to rest       yes" in capsys.readouterr().out
+
+
+def test_friction_bounds_the_landing(capsys):
+    """At 1.2 m/s the landing force needs mu = 0.469: --friction 0.3 refuses the step, 0.5 takes it."""
+    assert main(["step", "--friction", "0.3"]) == 1
+    out = capsys.readouterr().out
+    assert "(friction_limit)" in out and "needs 0.469 at touchdown" in out
+    assert main(["step", "--friction", "0.5"]) == 0
     assert "came to rest       yes" in capsys.readouterr().out
 
 

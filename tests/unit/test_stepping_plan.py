@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -117,7 +118,7 @@ def test_trajectory_stays_at_rest_over_long_horizons(speed, step_time):
         c, v = integrate(c, v, cop, lam, t1 - t0, plan.solution.problem.gravity)
     assert np.allclose(traj["com"][k], c, atol=1e-9) and np.allclose(traj["comd"][k], v, atol=1e-8)
     # a state the plan does not bring to rest is integrated as it is: it diverges
-    off = plan.trajectory(com, comd + [0.05, 0, 0], np.linspace(0.0, 6.0, 61))
+    off = plan.trajectory(com, comd + np.array([0.05, 0.0, 0.0]), np.linspace(0.0, 6.0, 61))
     assert np.linalg.norm(off["com"][-1] - rest) > 1.0
 
 
@@ -128,7 +129,7 @@ def _pieces(plan, t_end):
     n = len(lambdas)
     marks = sorted({0.0, plan.step_time, t_end, *[t for t in switches if t < t_end]})
     marks = [m for m in marks if m <= t_end]
-    for t0, t1 in zip(marks[:-1], marks[1:], strict=True):
+    for t0, t1 in itertools.pairwise(marks):
         k = max(i for i, t in enumerate(switches) if t <= t0)
         cop = plan.cop_takeoff if t0 < plan.step_time else plan.cop_landing
         yield cop, float(lambdas[n - 1 - k]), t0, t1

@@ -103,6 +103,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "(default: none; at least the rest height, 0.8 m)",
     )
     ctl.add_argument(
+        "--friction",
+        type=number(0.0, 100.0, strict=True),
+        default=None,
+        help="friction coefficient of the contacts: in place each cycle's first contact force, and along "
+        "every step plan its first force, the force at touchdown and at rest (default: none)",
+    )
+    ctl.add_argument(
         "--cop-margin",
         type=number(0.0, 0.05),
         default=0.0,
@@ -241,7 +248,7 @@ def run(args: argparse.Namespace) -> int:
         stance, candidates, min_step_time=args.min_step_time, dt=args.dt, nb_steps=args.nb_steps,
         criterion=args.criterion, sequence=walk, swing_refinements=args.swing_refinements,
         max_height=args.max_height, min_height=args.min_height, cop_margin=args.cop_margin,
-        max_leg_length=args.max_leg_length, **limits,
+        max_leg_length=args.max_leg_length, friction=args.friction, **limits,
     )  # fmt: skip
     if not walk:
         try:

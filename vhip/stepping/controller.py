@@ -55,7 +55,7 @@ from numpy.typing import ArrayLike
 from .. import _validation as check
 from ..control.base import Controller, ControllerLimits
 from ..control.controls import Controls, Touchdown
-from ..control.stabilizer import DEFAULT_COP_MARGIN, DEFAULT_REST_TOLERANCE
+from ..control.stabilizer import DEFAULT_COP_MARGIN, DEFAULT_REST_TOLERANCE, check_robot_limits
 from ..control.stabilizer3d import Stabilizer3D
 from ..exceptions import NoSolutionFound, ProblemError
 from ..model.constants import DEFAULT_GRAVITY
@@ -145,6 +145,11 @@ class StepStabilizer(Controller):
             stretches a leg further is refused (:class:`NoStepFound` with status ``reach_limit``
             when every one is). Not a constraint of the in-place stabilizers (``max_height`` bounds
             their CoM height).
+        friction: Friction coefficient of every contact (None: none): the in-place stabilizers
+            keep each cycle's first contact force in its cone (:class:`vhip.control.Stabilizer3D`),
+            and every step plan is checked as :func:`vhip.stepping.plan_step` does (its first
+            force, the force at touchdown and at rest on the landing contact; status
+            ``friction_limit``). It must allow resting on every contact.
 
     Raises:
         ProblemError: A bad parameter (naming it): candidates that are not
@@ -175,13 +180,16 @@ class StepStabilizer(Controller):
         min_height: float | None = None,
         cop_margin: float = DEFAULT_COP_MARGIN,
         max_leg_length: float | None = None,
+        friction: float | None = None,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(
             target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity, cop_margin
         )
         margin = self._data.cop_margin
-        self._bounds = plan_bounds(self._data, self.initial_contact, min_height, max_height, max_leg_length)
+        self._bounds = plan_bounds(
+            self._data, self.initial_contact, min_height, max_height, max_leg_length, friction
+        )
         self.dt = check.positive("dt", dt, unit="s")
         self.criterion = check.choice("criterion", criterion, CRITERIA)
         self.sequence = check.boolean("sequence", sequence)
@@ -200,6 +208,8 @@ class StepStabilizer(Controller):
             if not isinstance(cand, Contact):
                 raise ProblemError(f"candidates[{k}]", cand, "must be a vhip.Contact (a foothold)")
             check_point_margin(cand, margin, f"candidates[{k}]")  # a landing CoP, and a stance later
+            if friction is not None:
+                check_robot_limits(self._data.limits, cand, friction, None, None)  # resting on it
         if self.sequence:
             previous = contact
             for k, cand in enumerate(self.candidates):
@@ -217,6 +227,7 @@ class StepStabilizer(Controller):
             max_height=max_height,  # validated above, as Stabilizer3D validates them
             min_height=min_height,
             cop_margin=margin,
+            friction=friction,
         )
         self._stabilizers: dict[int, Stabilizer3D] = {}
         self._pairs: dict[tuple[int, ...], Any] = {}
@@ -231,6 +242,7 @@ class StepStabilizer(Controller):
             target_height_range=first.target_height_range,
             mass=first.mass,
             cop_margin=margin,
+            friction=first.limits.friction,
             max_height=first.limits.max_height,
             min_height=first.limits.min_height,
         )

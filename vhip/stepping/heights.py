@@ -33,6 +33,16 @@ from .capturable import StepSetup
 from .plan_kernel import StepKernelResult
 
 
+@jit(inline="always")
+def _friction_ratio(c, p, nrm) -> float:
+    """Tangential over normal part of the force lambda (c - p) on a contact of normal ``nrm`` (inf: pulls)."""
+    normal = (c[0] - p[0]) * nrm[0] + (c[1] - p[1]) * nrm[1] + (c[2] - p[2]) * nrm[2]
+    total = (c[0] - p[0]) ** 2 + (c[1] - p[1]) ** 2 + (c[2] - p[2]) ** 2
+    if not normal > 0.0:
+        return math.inf
+    return math.sqrt(max(total - normal * normal, 0.0)) / normal
+
+
 @jit
 def step_extents(
     com,
@@ -47,8 +57,8 @@ def step_extents(
     landing,
     landing_normal,
     gravity,
-) -> tuple[float, float, float, float]:
-    r"""CoM height range and leg lengths along a one-step plan, for t >= 0 (exact).
+) -> tuple[float, float, float, float, float, float]:
+    r"""CoM height range, leg lengths and friction needs of a one-step plan, for t >= 0 (exact).
 
     Args:
         com, comd: CoM position [m] and velocity [m/s] now, world frame.
@@ -61,10 +71,13 @@ def step_extents(
         gravity: :math:`g` [m s^-2].
 
     Returns:
-        ``(low, high, stance_leg, landing_leg)`` [m]: the lowest and highest CoM height above the
-        contact in use, the largest distance from the CoM to ``stance_point`` until touchdown
-        and to ``landing`` from touchdown on (:func:`vhip.problem.timing.segment_max_distance`; -1
-        for a leg not in contact: a step now has no stance phase).
+        ``(low, high, stance_leg, landing_leg, takeoff_ratio, landing_ratio)``: the lowest and
+        highest CoM height above the contact in use [m], the largest distance from the CoM to
+        ``stance_point`` until touchdown and to ``landing`` from touchdown on [m]
+        (:func:`vhip.problem.timing.segment_max_distance`; -1 for a leg not in contact: a step now
+        has no stance phase), and the friction coefficient the contact force
+        :math:`m \lambda (\mathbf{c} - \mathbf{r})` needs now (tangential over normal part, on
+        the contact in use) and at touchdown on the landing contact (0 for a step now).
     """
     n = lambdas.shape[0]
     c = com.copy()
@@ -74,6 +87,12 @@ def step_extents(
     low = math.inf
     high = -math.inf
     legs = np.array([-1.0, -1.0])  # stance, landing
+    if landed:
+        first = _friction_ratio(c, landing, landing_normal)
+        touch = 0.0
+    else:
+        first = _friction_ratio(c, takeoff, stance_normal)
+        touch = -1.0  # set at touchdown
     for k in range(n):
         j = n - 1 - k
         lam = lambdas[j]
@@ -89,7 +108,8 @@ def step_extents(
             legs[leg] = max(legs[leg], reach)
             zbar = height_above_surface(c[0] - p[0], c[1] - p[1], c[2] - p[2], nrm[0], nrm[1], nrm[2])
             if piece == math.inf:  # the rest tail converges monotonically to g / lambda_0
-                return min(low, zbar, gravity / lam), max(high, zbar, gravity / lam), legs[0], legs[1]
+                low, high = min(low, zbar, gravity / lam), max(high, zbar, gravity / lam)
+                return low, high, legs[0], legs[1], first, touch
             zd = height_above_surface(v[0], v[1], v[2], nrm[0], nrm[1], nrm[2])
             seg_low, seg_high, _, _ = segment_height_range(zbar, zd, lam, gravity, piece)
             low = min(low, seg_low)
@@ -104,9 +124,10 @@ def step_extents(
             left -= piece
             if not landed and now >= step_time:
                 landed = True
+                touch = _friction_ratio(c, landing, landing_normal)
             if left <= 0.0:
                 break
-    return low, high, legs[0], legs[1]
+    return low, high, legs[0], legs[1], first, touch
 
 
 @jit
@@ -117,7 +138,7 @@ def step_height_range(
 
     The first two values of :func:`step_extents` (arguments alike, without the stance point).
     """
-    low, high, _, _ = step_extents(
+    low, high, _, _, _, _ = step_extents(
         com, comd, phi, lambdas, s, step_time, takeoff, stance_normal, takeoff, landing, landing_normal,
         gravity,
     )  # fmt: skip
@@ -133,18 +154,26 @@ class PlanBounds(NamedTuple):
     """Highest CoM height above the contact in use (inf: none)."""
     max_leg_length: float
     """Largest distance from the CoM to the point of a contact in use (inf: none)."""
+    friction: float = math.inf
+    """Friction coefficient the contact force respects (inf: none) [-]."""
 
 
 def plan_bounds(
-    data: StepSetup, stance: Contact, min_height: Any, max_height: Any, max_leg_length: Any = None
+    data: StepSetup,
+    stance: Contact,
+    min_height: Any,
+    max_height: Any,
+    max_leg_length: Any = None,
+    friction: Any = None,
 ) -> PlanBounds | None:
     """Validated :class:`PlanBounds` (a missing limit is infinite), or None when none is given.
 
     Raises:
         ProblemError: Height limits that exclude the target height, a leg length shorter than it,
-            or values that are not real numbers (naming the field).
+            a friction coefficient not > 0 or too small to rest on ``stance``, or values that are
+            not real numbers (naming the field).
     """
-    _, low, high = check_robot_limits(data.limits, stance, None, min_height, max_height)
+    friction, low, high = check_robot_limits(data.limits, stance, friction, min_height, max_height)
     if max_leg_length is not None:
         top = data.limits.target_height_range[1]
         max_leg_length = check.real("max_leg_length", max_leg_length, high=100.0, unit="m")
@@ -152,12 +181,13 @@ def plan_bounds(
             raise ProblemError(
                 "max_leg_length", max_leg_length, f"must be >= the target height {top:g} m (the leg at rest)"
             )
-    if low is None and high is None and max_leg_length is None:
+    if low is None and high is None and max_leg_length is None and friction is None:
         return None
     return PlanBounds(
         -math.inf if low is None else low,
         math.inf if high is None else high,
         math.inf if max_leg_length is None else max_leg_length,
+        math.inf if friction is None else friction,
     )
 
 
@@ -182,6 +212,12 @@ class Excess(NamedTuple):
     """That leg's largest length [m]."""
     landing_leg: bool
     """Whether the longer leg is the landing one (else the stance one)."""
+    friction: float = -math.inf
+    """Excess of the friction coefficient needed over ``friction``."""
+    friction_value: float = 0.0
+    """The friction coefficient needed: the largest of now, at touchdown and at rest [-]."""
+    friction_when: str = "now"
+    """Where it is needed most: ``"now"``, ``"at touchdown"`` or ``"at rest"``."""
 
 
 def plan_excess(
@@ -196,7 +232,7 @@ def plan_excess(
 ) -> Excess:
     """:class:`Excess` of a candidate's plan (one :func:`step_extents` for every limit)."""
     n = limits.nb_steps
-    low, high, stance_leg, landing_leg = step_extents(
+    low, high, stance_leg, landing_leg, first, touch = step_extents(
         com, comd, out[: n + 1], out[n + 1 :], limits.grid[0], res.step_time,
         np.array((res.cop_x, res.cop_y, res.cop_z)), stance.normal, stance.position, contact.position,
         contact.normal, limits.gravity,
@@ -204,9 +240,13 @@ def plan_excess(
     over, under = high - bounds.max_height, bounds.min_height - low
     height, height_value = (over, high) if over >= under else (under, low)
     leg_value = max(stance_leg, landing_leg)
+    n = contact.normal
+    needs = ((first, "now"), (touch, "at touchdown"), (math.hypot(n[0], n[1]) / n[2], "at rest"))
+    need, when = max(needs)
     return Excess(
-        height, height_value, leg_value - bounds.max_leg_length, leg_value, landing_leg >= stance_leg
-    )
+        height, height_value, leg_value - bounds.max_leg_length, leg_value, landing_leg >= stance_leg,
+        need - bounds.friction, need, when,
+    )  # fmt: skip
 
 
 @warmup("one-step plan heights")

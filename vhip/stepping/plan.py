@@ -32,6 +32,12 @@ from touchdown on, until rest (:func:`vhip.stepping.heights.step_extents`,
 exact); a plan that stretches a leg further is not chosen (``reach_limit``).
 The one-step model has no leg otherwise: without it a foothold however far
 away may be chosen.
+
+Friction (``friction``): the contact force :math:`m \lambda (\mathbf{c} -
+\mathbf{r})` is checked in the friction cone now (the first force of the
+plan, as :class:`vhip.control.Stabilizer3D` checks the first force of each
+cycle), at touchdown on the landing contact, and at rest there (the slope of
+the landing contact); a plan that needs more is not chosen (``friction_limit``).
 """
 
 from __future__ import annotations
@@ -97,6 +103,7 @@ def plan_step(
     min_height: float | None = None,
     cop_margin: float = 0.0,
     max_leg_length: float | None = None,
+    friction: float | None = None,
 ) -> StepPlan:
     """Choose a foothold among ``candidates`` and plan one step to it (module docstring).
 
@@ -121,6 +128,9 @@ def plan_step(
         max_leg_length: Largest distance [m] from the CoM to the point of the contact in use, the
             stance one until touchdown, the landing one from then on, until rest (None: none;
             module docstring); at least ``target_height``.
+        friction: Friction coefficient :math:`\\mu` the contact force :math:`m \\lambda (\\mathbf{c} -
+            \\mathbf{r})` respects now (on the stance, or on the landing contact for a step now), at
+            touchdown on the landing contact, and at rest there (None: none; module docstring).
 
     Returns:
         A :class:`StepPlan`; ``found=False`` with a status when no foothold works.
@@ -139,7 +149,7 @@ def plan_step(
     pairs = landing_pairs(stance, contacts, "candidates", data.cop_margin)
     c = check.vector3("com", com)
     v = check.vector3("comd", comd)
-    bounds = plan_bounds(data, stance, min_height, max_height, max_leg_length)
+    bounds = plan_bounds(data, stance, min_height, max_height, max_leg_length, friction)
     return plan_pairs(stance, contacts, pairs, c, v, data, criterion, iters, bounds=bounds)
 
 
@@ -208,10 +218,10 @@ def plan_pairs(
         if res.code in (Code.OPTIMAL, Code.FEASIBLE):
             if bounds is not None:
                 ex = plan_excess(com, comd, out, res, stance, contacts[k], limits, bounds)
-                if ex.height > HEIGHT_TOLERANCE or ex.leg > HEIGHT_TOLERANCE:
-                    kind = StepStatus.HEIGHT_LIMIT if ex.height > HEIGHT_TOLERANCE else StepStatus.REACH_LIMIT
+                kind = _broken(ex)
+                if kind is not None:
                     statuses.append(kind.value)
-                    excess = max(ex.height, ex.leg)
+                    excess = max(ex.height, ex.leg, ex.friction)
                     if refused is None or excess < refused[0]:
                         refused = (excess, k, ex)
                     continue
@@ -247,6 +257,21 @@ def plan_pairs(
     return _found(stance, contacts[k], k, res, out, data, elapsed, criterion, tuple(statuses))
 
 
+FRICTION_TOLERANCE = 1e-9
+"""Friction coefficient [-] a plan may need above ``friction`` (rounding)."""
+
+
+def _broken(ex: Excess) -> StepStatus | None:
+    """The limit a candidate's plan leaves (heights first, then leg length, then friction), or None."""
+    if ex.height > HEIGHT_TOLERANCE:
+        return StepStatus.HEIGHT_LIMIT
+    if ex.leg > HEIGHT_TOLERANCE:
+        return StepStatus.REACH_LIMIT
+    if ex.friction > FRICTION_TOLERANCE:
+        return StepStatus.FRICTION_LIMIT
+    return None
+
+
 def _refusal(bounds: PlanBounds, k: int, ex: Excess) -> tuple[StepStatus, str]:
     """Status and message when every plan leaves its bounds (``k``, ``ex``: the one leaving them least)."""
     if ex.height > HEIGHT_TOLERANCE:
@@ -261,6 +286,13 @@ def _refusal(bounds: PlanBounds, k: int, ex: Excess) -> tuple[StepStatus, str]:
             f"{worst:.3f} m above its support): allow more height, or offer other footholds"
         )
         return StepStatus.HEIGHT_LIMIT, message
+    if _broken(ex) is StepStatus.FRICTION_LIMIT:
+        message = (
+            f"every one-step plan needs more friction than mu = {bounds.friction:g} (the closest, to "
+            f"candidate {k}, needs {ex.friction_value:.3g} {ex.friction_when}): a flatter or nearer "
+            "foothold, or more friction"
+        )
+        return StepStatus.FRICTION_LIMIT, message
     leg = "landing" if ex.landing_leg else "stance"
     message = (
         f"every one-step plan takes the CoM further than max_leg_length {bounds.max_leg_length:g} m from a "

@@ -40,6 +40,8 @@ class StepStatus(str, enum.Enum):
     """No foothold: plans exist, but each takes the CoM above ``max_height`` (or below ``min_height``)."""
     REACH_LIMIT = "reach_limit"
     """No foothold: plans exist, but each takes the CoM further than ``max_leg_length`` from a foot."""
+    FRICTION_LIMIT = "friction_limit"
+    """No foothold: plans exist, but each needs a contact force outside the friction cone ``friction``."""
 
     @property
     def found(self) -> bool:
@@ -174,7 +176,7 @@ class StepPlan:
             PlanError: No plan.
             StateError: A CoM state that is not two finite 3-vectors.
         """
-        low, high, _, _ = self._extents(com, comd)
+        low, high, *_ = self._extents(com, comd)
         return low, high
 
     def leg_lengths(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, float]:
@@ -186,10 +188,10 @@ class StepPlan:
             PlanError: No plan.
             StateError: A CoM state that is not two finite 3-vectors.
         """
-        _, _, stance, landing = self._extents(com, comd)
+        _, _, stance, landing, _, _ = self._extents(com, comd)
         return stance, landing
 
-    def _extents(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, float, float, float]:
+    def _extents(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, ...]:
         if not self.found or self.solution is None:
             raise PlanError(f"no step plan to follow (status {self.status.value})")
         return _plan_extents(self, check.vector3("com", com), check.vector3("comd", comd))
@@ -228,9 +230,7 @@ def _tail_state(
     return rest + decay * convergent, -omega * decay * convergent
 
 
-def _plan_extents(
-    plan: StepPlan, com: NDArray[np.float64], comd: NDArray[np.float64]
-) -> tuple[float, float, float, float]:
+def _plan_extents(plan: StepPlan, com: NDArray[np.float64], comd: NDArray[np.float64]) -> tuple[float, ...]:
     """:func:`vhip.stepping.heights.step_extents` of a found plan from a state."""
     assert plan.solution is not None and plan.contact is not None and plan.stance is not None
     sol = plan.solution

@@ -1,4 +1,5 @@
-"""Leg length of one-step plans: the exact largest distance from the CoM to each foot, max_leg_length."""
+"""Leg length and friction of one-step plans: the exact largest distance from the CoM to each foot
+(max_leg_length) and the friction the contact force needs (friction)."""
 
 from __future__ import annotations
 
@@ -114,3 +115,79 @@ def test_step_stabilizer_keeps_the_legs_within_max_leg_length_or_says_why():
     with pytest.raises(NoStepFound) as info:
         tight.compute(com, comd)
     assert info.value.plan.status is StepStatus.REACH_LIMIT and "max_leg_length 0.86 m" in str(info.value)
+
+
+def _ratio(c, p, contact):
+    """Tangential over normal part of lambda (c - p) on ``contact``."""
+    d = np.asarray(c) - np.asarray(p)
+    normal = d @ contact.normal
+    return np.sqrt(max(d @ d - normal**2, 0.0)) / normal
+
+
+@pytest.mark.parametrize(("speed", "step_time"), [(1.2, 0.0), (0.6, 0.3), (1.8, 0.0)])
+def test_friction_needed_now_and_at_touchdown(speed, step_time):
+    """The first force and the touchdown force against the plan's CoP and trajectory; mu between them."""
+    from vhip.stepping.step_plan import _plan_extents
+
+    stance, target = foot(0.0), foot(0.45)
+    com, comd = np.array([0.0, 0.0, 0.8]), np.array([speed, 0.0, 0.0])
+    plan = plan_step(stance, [target], com, comd, min_step_time=step_time, **KW)
+    *_, first, touch = _plan_extents(plan, com, comd)
+    if plan.step_time > 0.0:
+        assert first == pytest.approx(_ratio(com, plan.cop_takeoff, stance), abs=1e-12)
+        at = plan.trajectory(com, comd, [plan.step_time])["com"][0]
+        assert touch == pytest.approx(_ratio(at, target.position, target), abs=1e-9)
+    else:  # a step now: the first force is on the landing contact
+        assert first == pytest.approx(_ratio(com, target.position, target), abs=1e-12) and touch == 0.0
+    need = max(first, touch)
+    kw = dict(min_step_time=step_time, **KW)
+    assert plan_step(stance, [target], com, comd, friction=need + 1e-6, **kw).found
+    refused = plan_step(stance, [target], com, comd, friction=need - 1e-3, **kw)
+    assert refused.status is StepStatus.FRICTION_LIMIT and refused.statuses == ("friction_limit",)
+    where = "at touchdown" if touch > first else "now"
+    assert f"needs {need:.3g} {where}" in refused.message
+
+
+def test_friction_to_rest_on_a_tilted_foothold():
+    stance, com, comd = foot(0.0), [0, 0, 0.8], [1.0, 0, 0]
+    tilted = foot(0.45, z=0.05, rpy=(0.0, -0.3, 0.0))  # tan(0.3) = 0.309 to rest on it
+    plan = plan_step(stance, [tilted], com, comd, friction=0.3, **KW)
+    assert plan.status is StepStatus.FRICTION_LIMIT and "at rest" in plan.message
+    with pytest.raises(vhip.ProblemError) as info:
+        StepStabilizer(stance, [tilted], friction=0.3, **KW)
+    assert info.value.field == "friction"
+
+
+@pytest.mark.parametrize("value", [0.0, -0.5, "0.5", float("nan")])
+def test_bad_friction(value):
+    for call in (
+        lambda: plan_step(foot(0.0), [foot(0.45)], [0, 0, 0.8], [1.2, 0, 0], friction=value, **KW),
+        lambda: StepStabilizer(foot(0.0), [foot(0.45)], friction=value, **KW),
+    ):
+        with pytest.raises(vhip.ProblemError) as info:
+            call()
+        assert info.value.field == "friction"
+
+
+def test_step_stabilizer_keeps_every_first_force_in_the_cone():
+    """1.2 m/s, no swing limit: the landing needs mu = 0.47; with mu = 0.5 every cycle's first force,
+    in place, at takeoff and on the landing foot, is within the cone; with 0.3 no step is planned."""
+    stance, target = foot(0.0), foot(0.45)
+    com, comd = np.array([0.0, 0.0, 0.8]), np.array([1.2, 0.0, 0.0])
+    controller = StepStabilizer(stance, [target], friction=0.5, **KW)
+    controls = []
+    compute = controller.compute
+
+    def traced(c, v):
+        out = compute(c, v)
+        controls.append(out)
+        return out
+
+    controller.compute = traced
+    result = simulate(controller, com, comd, duration=4.0, dt=0.03, stop_at_rest=True)
+    assert result.came_to_rest and controller.steps == 1
+    assert max(u.friction_ratio for u in controls) <= 0.5 + 1e-9
+    assert controller.limits.friction == 0.5
+    with pytest.raises(NoStepFound) as info:
+        StepStabilizer(stance, [target], friction=0.3, **KW).compute(com, comd)
+    assert info.value.plan.status is StepStatus.FRICTION_LIMIT
