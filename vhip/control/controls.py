@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 
 from ..exceptions import ProblemError
 from ..model.contact import Contact
+from ..model.frame import friction_ratio
 from ..problem.capture_problem import CaptureProblem
 from ..problem.solution import CaptureSolution
 from ..problem.status import STATUS_OF_CODE
@@ -298,9 +299,7 @@ class Controls:
         force = np.array(self.com_acceleration)
         force[2] += self._gravity  # lambda (c - r)
         n = self._contact.normal
-        normal = float(force @ n)
-        tangential = max(float(force @ force) - normal * normal, 0.0) ** 0.5
-        return tangential / normal if normal > 0.0 else math.inf
+        return float(friction_ratio(force[0], force[1], force[2], n[0], n[1], n[2]))
 
     @property
     def solve_time(self) -> float:

@@ -44,6 +44,20 @@ def height_above_surface(rx: float, ry: float, rz: float, nx: float, ny: float, 
 
 
 @jit
+def friction_ratio(fx: float, fy: float, fz: float, nx: float, ny: float, nz: float) -> float:
+    r"""Friction coefficient a contact force needs: :math:`\|\mathbf{f}_t\| / f_n` [-], ``inf`` when it pulls.
+
+    :math:`f_n = \mathbf{f} \cdot \mathbf{n}` and :math:`\|\mathbf{f}_t\|^2 = \|\mathbf{f}\|^2 - f_n^2`
+    (unit normal); any positive multiple of the force gives the same ratio, e.g. :math:`\mathbf{c} -
+    \mathbf{r}` for the VHIP's :math:`m \lambda (\mathbf{c} - \mathbf{r})`.
+    """
+    normal = fx * nx + fy * ny + fz * nz
+    if not normal > 0.0:
+        return math.inf
+    return math.sqrt(max(fx * fx + fy * fy + fz * fz - normal * normal, 0.0)) / normal
+
+
+@jit
 def horizontal_axis(rx: float, ry: float, vx: float, vy: float, tolerance: float) -> tuple[float, float]:
     r"""Components (x, y) of :math:`\mathbf{e}_x` in the world frame.
 
@@ -297,6 +311,7 @@ def _warmup() -> None:
 __all__ = [
     "EMPTY_OMEGA_FACTOR",
     "friction_omega_bounds",
+    "friction_ratio",
     "from_frame",
     "height_above_surface",
     "horizontal_axis",

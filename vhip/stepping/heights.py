@@ -26,7 +26,7 @@ from .._jit import jit, warmup
 from ..control.stabilizer import check_robot_limits
 from ..exceptions import ProblemError
 from ..model.contact import Contact
-from ..model.frame import height_above_surface
+from ..model.frame import friction_ratio, height_above_surface
 from ..model.pendulum import step_coefficients
 from ..problem.timing import segment_duration, segment_height_range, segment_max_distance
 from .capturable import StepSetup
@@ -35,12 +35,8 @@ from .plan_kernel import StepKernelResult
 
 @jit(inline="always")
 def _friction_ratio(c, p, nrm) -> float:
-    """Tangential over normal part of the force lambda (c - p) on a contact of normal ``nrm`` (inf: pulls)."""
-    normal = (c[0] - p[0]) * nrm[0] + (c[1] - p[1]) * nrm[1] + (c[2] - p[2]) * nrm[2]
-    total = (c[0] - p[0]) ** 2 + (c[1] - p[1]) ** 2 + (c[2] - p[2]) ** 2
-    if not normal > 0.0:
-        return math.inf
-    return math.sqrt(max(total - normal * normal, 0.0)) / normal
+    """:func:`vhip.model.frame.friction_ratio` of the force lambda (c - p)."""
+    return friction_ratio(c[0] - p[0], c[1] - p[1], c[2] - p[2], nrm[0], nrm[1], nrm[2])
 
 
 @jit
