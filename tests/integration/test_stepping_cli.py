@@ -98,6 +98,8 @@ def test_max_leg_length_bounds_the_step(capsys):
     assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-leg-length", "0.86"]) == 1
     out = capsys.readouterr().out
     assert "(reach_limit)" in out and "reaches 0.890 m from the stance contact's point" in out
+    assert "robot limits       leg length <= 0.86 m (step plans)" in out
+    assert "one-step verdict   yes (initial state; plans also check the limits above)" in out
     assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-leg-length", "0.95"]) == 0
     assert "came to rest       yes" in capsys.readouterr().out
 
@@ -107,6 +109,7 @@ def test_friction_bounds_the_landing(capsys):
     assert main(["step", "--friction", "0.3"]) == 1
     out = capsys.readouterr().out
     assert "(friction_limit)" in out and "needs 0.469 at touchdown" in out
+    assert "robot limits       friction mu = 0.3" in out
     assert main(["step", "--friction", "0.5"]) == 0
     assert "came to rest       yes" in capsys.readouterr().out
 

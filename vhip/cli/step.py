@@ -277,10 +277,17 @@ def run(args: argparse.Namespace) -> int:
         f"{_count(len(candidates), 'candidate')}, min step time {args.min_step_time:g} s, dt {args.dt:g} s",
         "  initial velocity   (" + ", ".join(f"{x:.2f}" for x in comd) + ") m/s",
     ]
+    asked = _limits_asked(args)
+    if asked:
+        lines.append(f"  robot limits       {asked}")
     if not walk:
         verdict = "yes" if capturable else "no"
         among = f"{capturable} of {len(candidates)} candidates, " if len(candidates) > 1 else ""
-        lines.append(f"  one-step verdict   {verdict} ({among}initial state)")
+        checked = any(
+            v is not None for v in (args.max_leg_length, args.friction, args.max_height, args.min_height)
+        )
+        aside = "; plans also check the limits above" if checked else ""
+        lines.append(f"  one-step verdict   {verdict} ({among}initial state{aside})")
     landed = result.support_switch_times
     shown = ", ".join(f"{t:.3f}" for t in landed[:4]) + " s"
     if len(landed) > 4:
@@ -349,6 +356,22 @@ def run(args: argparse.Namespace) -> int:
 
         print(f"  animation          {animate_step_run(result, args.animate, fps=args.fps)}")
     return 0 if result.came_to_rest else 1
+
+
+def _limits_asked(args: argparse.Namespace) -> str:
+    """The robot limits given on the command line, in words ('' for none)."""
+    parts = []
+    if args.cop_margin:
+        parts.append(f"CoP margin {args.cop_margin * 1e3:g} mm")
+    if args.max_leg_length is not None:
+        parts.append(f"leg length <= {args.max_leg_length:g} m (step plans)")
+    if args.friction is not None:
+        parts.append(f"friction mu = {args.friction:g}")
+    if args.max_height is not None:
+        parts.append(f"CoM height <= {args.max_height:g} m")
+    if args.min_height is not None:
+        parts.append(f"CoM height >= {args.min_height:g} m")
+    return ", ".join(parts)
 
 
 def _count(number: int, noun: str) -> str:

@@ -152,7 +152,7 @@ def foothold_map(
     if not isinstance(grid, FootholdGrid):
         raise ProblemError("grid", grid, "must be a vhip.stepping.maps.FootholdGrid")
     data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity, cop_margin)
-    check_point_margin(grid.template(), data.cop_margin, "the grid's foothold")
+    check_point_margin(grid.template(), data.cop_margin, "the grid's footholds")
     cop_vertices(stance, data.cop_margin)  # raises if the margin empties the stance polygon
     c = check.vector3("com", com)[None, :]
     v = check.vector3("comd", comd)[None, :]

@@ -198,8 +198,8 @@ def check_point_margin(contact: Contact, cop_margin: float, field: str) -> None:
     room = contact.margin(contact.position)
     if cop_margin >= room:
         raise ProblemError(
-            "cop_margin", cop_margin, f"must be < {room * 1e3:.1f} mm, the distance from {field}'s contact "
-            "point (the CoP after the step) to its nearest edge",
+            "cop_margin", cop_margin, f"must be < {room * 1e3:.1f} mm, the distance from the contact point "
+            f"of {field} (the CoP after the step) to its nearest edge",
         )  # fmt: skip
 
 
