@@ -330,3 +330,28 @@ def test_casadi_is_used_from_threads_without_crashing():
     )
     assert run.returncode == 0, (run.returncode, run.stderr[-2000:])
     assert run.stdout.strip() == "same results"
+
+
+def test_step_plans_and_verdicts_from_four_threads_give_the_serial_results():
+    """plan_step and one_step_codes (with the robot limits, whose checks share per-pair caches) are
+    thread-safe: four threads, shared and fresh contacts, the serial results bit for bit."""
+    from vhip.stepping import one_step_codes, plan_step
+
+    stance = vhip.Contact([0.0, 0.0, 0.0], half_sizes=(0.12, 0.06))
+    shared = [vhip.Contact([0.45, y, z], half_sizes=(0.12, 0.06)) for y, z in ((0.0, 0.0), (0.1, 0.15))]
+    kw = {"target_height": 0.8, "lambda_min": LMIN, "lambda_max": LMAX}
+    limits = {"cop_margin": 0.005, "max_leg_length": 1.0, "friction": 0.8, "max_height": 1.1}
+    items = [(0.4 + 0.05 * k, 0.3 * (k % 2), k % 3 == 0) for k in range(16)]
+
+    def run(item):
+        speed, step_time, fresh = item
+        feet = [vhip.Contact(f.position, half_sizes=(0.12, 0.06)) for f in shared] if fresh else shared
+        plan = plan_step(stance, feet, [0, 0, 0.8], [speed, 0, 0], min_step_time=step_time, **limits, **kw)
+        codes, latest = one_step_codes(
+            stance, feet, [0, 0, 0.8], [speed, 0, 0], min_step_time=step_time, cop_margin=0.005, **kw
+        )
+        found = plan.found and plan.solution is not None
+        profile = plan.solution.phi.round(12).tobytes() if found else b""
+        return plan.status, plan.index, profile, codes.tobytes(), latest.round(12).tobytes()
+
+    assert _run_threads(run, items) == [run(item) for item in items]

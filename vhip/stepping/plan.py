@@ -135,6 +135,8 @@ def plan_step(
     Returns:
         A :class:`StepPlan`; ``found=False`` with a status when no foothold works.
 
+    Thread-safe (tested from four threads against serial runs).
+
     Raises:
         ProblemError: Candidates that are not Contacts, an empty list, a
             candidate overlapping the stance foot, a negative or non-finite
