@@ -67,6 +67,20 @@ def test_foothold_map_array_and_figure(tmp_path):
             save_foothold_map(fmap, stance, tmp_path / "bad.png", **bad)
 
 
+def test_foothold_map_with_robot_limits_greys_what_the_plans_break(tmp_path):
+    from vhip.viz.step_plots import save_foothold_map
+
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    grid = FootholdGrid(x=np.linspace(0.2, 0.8, 13), y=np.linspace(-0.3, 0.3, 7))
+    plain = foothold_map(stance, grid, [0, 0, 0.8], [1.0, 0, 0], **KW)
+    assert plain.within_limits is None and plain.limits_elapsed == 0.0
+    fmap = foothold_map(stance, grid, [0, 0, 0.8], [1.0, 0, 0], max_leg_length=0.9, **KW)
+    broken = fmap.capturable & ~fmap.within_limits
+    assert broken.any() and fmap.within_limits.any() and np.array_equal(fmap.capturable, plain.capturable)
+    save_foothold_map(fmap, stance, tmp_path / "limits.png")
+    assert (tmp_path / "limits.png").stat().st_size > 5_000
+
+
 def test_animation_legend_names_each_item_once(tmp_path, monkeypatch):
     """With two contacts the legend still lists the contact point once."""
     from mpl_toolkits.mplot3d import Axes3D

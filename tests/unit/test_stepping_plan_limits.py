@@ -191,3 +191,21 @@ def test_step_stabilizer_keeps_every_first_force_in_the_cone():
     with pytest.raises(NoStepFound) as info:
         StepStabilizer(stance, [target], friction=0.3, **KW).compute(com, comd)
     assert info.value.plan.status is StepStatus.FRICTION_LIMIT
+
+
+@pytest.mark.parametrize("step_time", [0.0, 0.3])
+def test_foothold_map_within_limits_is_what_plan_step_finds(step_time):
+    """Every foothold of a small grid: within_limits is plan_step's found with the same limits."""
+    from vhip.stepping.maps import FootholdGrid, foothold_map
+
+    stance, com, comd = foot(0.0), [0, 0, 0.8], [1.0, 0, 0]
+    grid = FootholdGrid(x=np.linspace(0.25, 0.85, 7), y=np.linspace(-0.2, 0.2, 5))
+    limits = {"max_leg_length": 0.9, "friction": 0.6, "max_height": 1.0, "cop_margin": 0.005}
+    fmap = foothold_map(stance, grid, com, comd, min_step_time=step_time, **limits, **KW)
+    found = [
+        plan_step(stance, [c], com, comd, min_step_time=step_time, **limits, **KW).found
+        for c in grid.contacts()
+    ]
+    assert np.array_equal(fmap.within_limits.ravel(), found)
+    assert np.all(fmap.within_limits <= fmap.capturable)
+    assert 0 < fmap.within_limits.sum() < fmap.capturable.sum()

@@ -345,10 +345,15 @@ def run(args: argparse.Namespace) -> int:
         )
         fmap = foothold_map(
             stance, grid, com, comd, min_step_time=args.min_step_time, nb_steps=args.nb_steps,
-            cop_margin=args.cop_margin, **limits,
+            cop_margin=args.cop_margin, max_height=args.max_height, min_height=args.min_height,
+            max_leg_length=args.max_leg_length, friction=args.friction, **limits,
         )  # fmt: skip
         saved = save_foothold_map(fmap, stance, args.map, candidates=candidates, com=com, capture_point=xi)
-        print(f"  foothold map       {saved} ({fmap.rate:.0f} footholds/s)")
+        within = ""
+        if fmap.within_limits is not None:
+            kept, total = int(fmap.within_limits.sum()), int(fmap.capturable.sum())
+            within = f"; {kept} of {total} capturable within the limits"
+        print(f"  foothold map       {saved} ({fmap.rate:.0f} footholds/s{within})")
     if args.animate and len(result.t) == 0:
         print("  animation          not made: the run has no control cycle (it failed at the first)")
     elif args.animate:

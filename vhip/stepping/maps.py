@@ -14,6 +14,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -23,8 +24,13 @@ from .._jit import ensure_compiled
 from ..exceptions import ProblemError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
-from .capturable import codes_for, setup
+from ..problem.status import Code
+from ..solvers.dedicated.kernel import MAX_ITERATIONS
+from .capturable import StepSetup, codes_for, setup
+from .heights import PlanBounds, plan_bounds, plan_excess
 from .model import PAIR_DTYPE, check_point_margin, check_stance, cop_vertices, horizontal_vertices
+from .plan_kernel import StepKernelResult, plan_pair
+from .step_plan import limit_status
 
 OVERLAP = -100
 """Code of a grid foothold that overlaps the stance foot (not a step)."""
@@ -90,6 +96,10 @@ class FootholdMap:
         full_search: Whether ``latest`` comes from the full search.
         min_step_time: The minimum swing time [s].
         elapsed: Wall time of the batched verdicts [s].
+        within_limits: With robot limits (``max_height``, ``min_height``, ``max_leg_length``,
+            ``friction`` of :func:`foothold_map`): where the foothold is capturable and the plan
+            :func:`vhip.stepping.plan_step` makes to it keeps them (None without limits).
+        limits_elapsed: Wall time of those plans and their checks [s] (0 without limits).
     """
 
     grid: FootholdGrid
@@ -99,6 +109,8 @@ class FootholdMap:
     min_step_time: float
     elapsed: float
     full_search: bool = True
+    within_limits: NDArray[np.bool_] | None = None
+    limits_elapsed: float = 0.0
 
     @property
     def rate(self) -> float:
@@ -133,6 +145,10 @@ def foothold_map(
     gravity: float = DEFAULT_GRAVITY,
     full_search: bool = True,
     cop_margin: float = 0.0,
+    max_height: float | None = None,
+    min_height: float | None = None,
+    max_leg_length: float | None = None,
+    friction: float | None = None,
 ) -> FootholdMap:
     """One-step capturability of a state from every foothold of ``grid`` (batched compiled verdicts).
 
@@ -142,6 +158,12 @@ def foothold_map(
     (:mod:`vhip.stepping.bound`): the same verdicts, much faster, and ``latest`` then only a step
     time >= ``min_step_time``, or an upper bound below it. ``cop_margin`` [m]: as in
     :func:`vhip.stepping.plan_step` (the takeoff CoP keeps it to the stance polygon's edges).
+
+    Robot limits (``max_height``, ``min_height``, ``max_leg_length``, ``friction``, as in
+    :func:`vhip.stepping.plan_step`): the verdicts do not know them, so each capturable foothold
+    is also planned and its plan checked (:attr:`FootholdMap.within_limits`). That costs a plan per
+    capturable foothold: about 10 us each without a swing-time limit, up to 2 ms where the limit
+    binds.
 
     Raises:
         ProblemError: Bad parameters or grid (naming the field).
@@ -171,6 +193,15 @@ def foothold_map(
     elapsed = time.perf_counter() - start
     codes = codes.reshape(grid.shape)
     codes[overlap.reshape(grid.shape)] = OVERLAP
+    bounds = plan_bounds(data, stance, min_height, max_height, max_leg_length, friction)
+    within, limits_elapsed = None, 0.0
+    if bounds is not None:
+        start = time.perf_counter()
+        within = _within_limits(
+            stance, grid, points, pairs, codes.reshape(-1) == -1, c[0], v[0], data, bounds
+        )
+        within = within.reshape(grid.shape)
+        limits_elapsed = time.perf_counter() - start
     return FootholdMap(
         grid=grid,
         capturable=codes == -1,
@@ -179,7 +210,39 @@ def foothold_map(
         min_step_time=data.min_step_time,
         elapsed=elapsed,
         full_search=full,
+        within_limits=within,
+        limits_elapsed=limits_elapsed,
     )
+
+
+def _within_limits(
+    stance: Contact,
+    grid: FootholdGrid,
+    points: NDArray[np.float64],
+    pairs: NDArray[Any],
+    capturable: NDArray[np.bool_],
+    com: NDArray[np.float64],
+    comd: NDArray[np.float64],
+    data: StepSetup,
+    bounds: PlanBounds,
+) -> NDArray[np.bool_]:
+    """Whether each capturable foothold's plan (:func:`vhip.stepping.plan_step`'s) keeps ``bounds``."""
+    limits = data.limits
+    n = limits.nb_steps
+    verts = cop_vertices(stance, data.cop_margin)
+    out = np.empty(2 * n + 1)
+    within = np.zeros(len(points), dtype=bool)
+    for i in np.flatnonzero(capturable):
+        res = StepKernelResult._make(
+            plan_pair(
+                com, comd, verts, len(verts), pairs[i : i + 1], limits.record, limits.grid,
+                data.min_step_time, MAX_ITERATIONS, False, 0.0, out,
+            )
+        )  # fmt: skip
+        if res.code in (Code.OPTIMAL, Code.FEASIBLE):
+            ex = plan_excess(com, comd, out, res, stance, grid.template(points[i]), limits, bounds)
+            within[i] = limit_status(ex) is None
+    return within
 
 
 __all__ = ["OVERLAP", "FootholdGrid", "FootholdMap", "foothold_map"]

@@ -64,7 +64,7 @@ from .capturable import StepSetup, landing_pairs, setup
 from .heights import Excess, PlanBounds, height_limits, plan_bounds, plan_excess
 from .model import check_stance, cop_vertices
 from .plan_kernel import StepKernelResult, plan_pair
-from .step_plan import StepPlan, StepStatus
+from .step_plan import StepPlan, StepStatus, limit_status
 from .verdict import SWING_TIME_TOO_LONG
 
 CRITERIA = ("cost", "latest", "nearest")
@@ -220,7 +220,7 @@ def plan_pairs(
         if res.code in (Code.OPTIMAL, Code.FEASIBLE):
             if bounds is not None:
                 ex = plan_excess(com, comd, out, res, stance, contacts[k], limits, bounds)
-                kind = _broken(ex)
+                kind = limit_status(ex)
                 if kind is not None:
                     statuses.append(kind.value)
                     excess = max(ex.height, ex.leg, ex.friction)
@@ -259,21 +259,6 @@ def plan_pairs(
     return _found(stance, contacts[k], k, res, out, data, elapsed, criterion, tuple(statuses))
 
 
-FRICTION_TOLERANCE = 1e-9
-"""Friction coefficient [-] a plan may need above ``friction`` (rounding)."""
-
-
-def _broken(ex: Excess) -> StepStatus | None:
-    """The limit a candidate's plan leaves (heights first, then leg length, then friction), or None."""
-    if ex.height > HEIGHT_TOLERANCE:
-        return StepStatus.HEIGHT_LIMIT
-    if ex.leg > HEIGHT_TOLERANCE:
-        return StepStatus.REACH_LIMIT
-    if ex.friction > FRICTION_TOLERANCE:
-        return StepStatus.FRICTION_LIMIT
-    return None
-
-
 def _refusal(bounds: PlanBounds, k: int, ex: Excess) -> tuple[StepStatus, str]:
     """Status and message when every plan leaves its bounds (``k``, ``ex``: the one leaving them least)."""
     if ex.height > HEIGHT_TOLERANCE:
@@ -288,7 +273,7 @@ def _refusal(bounds: PlanBounds, k: int, ex: Excess) -> tuple[StepStatus, str]:
             f"{worst:.3f} m above its support): allow more height, or offer other footholds"
         )
         return StepStatus.HEIGHT_LIMIT, message
-    if _broken(ex) is StepStatus.FRICTION_LIMIT:
+    if limit_status(ex) is StepStatus.FRICTION_LIMIT:
         message = (
             f"every one-step plan needs more friction than mu = {bounds.friction:g} (the closest, to "
             f"candidate {k}, needs {ex.friction_value:.3g} {ex.friction_when}): a flatter or nearer "

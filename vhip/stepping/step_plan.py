@@ -20,7 +20,8 @@ from ..exceptions import PlanError, ProblemError
 from ..model.contact import Contact
 from ..model.pendulum import integrate
 from ..problem.solution import CaptureSolution
-from .heights import step_extents
+from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
+from .heights import Excess, step_extents
 
 
 class StepStatus(str, enum.Enum):
@@ -197,6 +198,24 @@ class StepPlan:
         return _plan_extents(self, check.vector3("com", com), check.vector3("comd", comd))
 
 
+FRICTION_TOLERANCE = 1e-9
+"""Friction coefficient [-] a plan may need above ``friction`` (rounding)."""
+
+
+def limit_status(ex: Excess) -> StepStatus | None:
+    """The limit a plan leaves (heights first, then leg length, then friction), or None: within them.
+
+    Heights and leg lengths within ``HEIGHT_TOLERANCE`` [m] of a limit count as within it.
+    """
+    if ex.height > HEIGHT_TOLERANCE:
+        return StepStatus.HEIGHT_LIMIT
+    if ex.leg > HEIGHT_TOLERANCE:
+        return StepStatus.REACH_LIMIT
+    if ex.friction > FRICTION_TOLERANCE:
+        return StepStatus.FRICTION_LIMIT
+    return None
+
+
 TAIL_TOLERANCE = 1e-6
 """[m] Largest divergent component of the state at the last switch that :meth:`StepPlan.trajectory`
 takes for rounding (and drops): the plan's own state has about 1e-12 m there."""
@@ -242,4 +261,4 @@ def _plan_extents(plan: StepPlan, com: NDArray[np.float64], comd: NDArray[np.flo
     )  # fmt: skip
 
 
-__all__ = ["TAIL_TOLERANCE", "StepPlan", "StepStatus"]
+__all__ = ["FRICTION_TOLERANCE", "TAIL_TOLERANCE", "StepPlan", "StepStatus", "limit_status"]

@@ -157,6 +157,12 @@ def save_foothold_map(
     handles = []
     if not (fmap.min_step_time > 0.0 and fmap.full_search):
         handles.append(Patch(color=image.cmap(0.85), label="capturable in one step"))
+    if fmap.within_limits is not None:  # capturable, but the plan to it breaks a robot limit: grey on top
+        broken = fmap.capturable & ~fmap.within_limits
+        overlay = np.zeros((*broken.shape, 4))
+        overlay[broken] = (0.45, 0.45, 0.45, 0.85)
+        ax.imshow(overlay, origin="lower", extent=extent, aspect="auto")
+        handles.append(Patch(color=(0.45, 0.45, 0.45), label="capturable, but its plan breaks a robot limit"))
     if len(candidates):
         points = np.array([_point(getattr(c, "position", c), "candidates") for c in candidates])
         handles += ax.plot(*points.T, "o", mfc="none", mec="tab:orange", ms=6, label="candidate footholds")
@@ -174,6 +180,8 @@ def save_foothold_map(
     default = (
         f"One-step capturable footholds ({share:.0f}% of {fmap.codes.size}, T >= {fmap.min_step_time:g} s)"
     )
+    if fmap.within_limits is not None:
+        default += f"; {100.0 * fmap.within_limits.mean():.0f}% within the robot limits"
     ax.set_title(title if title is not None else default)
     fig.savefig(path, dpi=110)
     return path
