@@ -352,7 +352,7 @@ def run(args: argparse.Namespace) -> int:
         within = ""
         if fmap.within_limits is not None:
             kept, total = int(fmap.within_limits.sum()), int(fmap.capturable.sum())
-            within = f"; {kept} of {total} capturable within the limits"
+            within = f"; {kept} of {total} capturable within the limits, {fmap.limits_elapsed:.2f} s of plans"
         print(f"  foothold map       {saved} ({fmap.rate:.0f} footholds/s{within})")
     if args.animate and len(result.t) == 0:
         print("  animation          not made: the run has no control cycle (it failed at the first)")
