@@ -56,6 +56,19 @@ def test_step_example_steps_once_when_in_place_is_not_enough(tmp_path):
         assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "error" in proc.stderr, proc.stderr
 
 
+def test_step_limits_example_maps_and_steps_within_the_robot_limits(tmp_path):
+    pytest.importorskip("matplotlib")
+    out = _run("step_limits.py", cwd=tmp_path)
+    assert "655 capturable footholds, 149 within the robot's limits" in out  # the README's numbers
+    assert "stepped to (0.60, 0.10) m of 25 candidates" in out and "CoP margin 5.0 mm" in out
+    assert (tmp_path / "step_limits.png").stat().st_size > 10_000
+    proc = subprocess.run(
+        [sys.executable, str(EXAMPLES / "step_limits.py"), "--output", str(tmp_path / "map.xyz")],
+        capture_output=True, text=True, cwd=tmp_path, timeout=600,
+    )  # fmt: skip
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "error" in proc.stderr, proc.stderr
+
+
 def test_saturation_sweep_uses_the_cop_first_then_the_height():
     from vhip.analysis.saturation import default_foothold, saturation_sweep
 
