@@ -72,13 +72,13 @@ def test_swing_refinements_reach_the_first_cycle_limit(capsys):
 
 
 def test_max_height_bounds_the_step(capsys):
-    """At 0.9 m/s with a 0.3 s swing the step lifts the CoM to 0.98 m; with --max-height 0.85 the
-    controller says that every plan goes higher, and by how much."""
+    """At 0.9 m/s with a 0.3 s swing the step lifts the CoM to 0.98 m; with --max-height 0.84 the
+    controller says that the plan to each candidate goes higher, and by how much."""
     assert main(["step", "--speed", "0.9", "--min-step-time", "0.3"]) == 0
     assert "0.800 .. 0.981 m above the support" in capsys.readouterr().out
-    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-height", "0.85"]) == 1
+    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-height", "0.84"]) == 1
     out = capsys.readouterr().out
-    assert "(height_limit)" in out and "above max_height 0.85 m" in out and "reaches 0.874 m" in out
+    assert "(height_limit)" in out and "above max_height 0.84 m" in out and "reaches 0.874 m" in out
     assert main(["step", "--speed", "1.0", "--max-height", "0.9"]) == 0
     assert "came to rest       yes" in capsys.readouterr().out
 

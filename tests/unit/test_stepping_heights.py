@@ -96,14 +96,19 @@ def test_bad_height_limits(kwargs, field):
 
 
 def test_step_stabilizer_keeps_the_com_below_max_height_or_says_why():
-    """At 0.9 m/s with a 0.3 s swing the step plan lifts the CoM to ~0.98 m; below 0.85 m none exists."""
+    """At 0.9 m/s with a 0.3 s swing the controller's plan lifts the CoM to ~0.98 m, plan_step's to 0.848 m
+    (which it then follows); with 0.84 m neither fits."""
     stance, target = foot(0.0), foot(0.45)
     com, comd = np.array([0.0, 0.0, 0.8]), np.array([0.9, 0.0, 0.0])
     unbounded = StepStabilizer(stance, [target], min_step_time=0.3, **KW)
     free = simulate(unbounded, com, comd, duration=6.0, dt=0.03)
     assert free.metrics["height_max"] > 0.95 and unbounded.steps == 1 and free.came_to_rest
-    controller = StepStabilizer(stance, [target], min_step_time=0.3, max_height=0.85, **KW)
+    within = StepStabilizer(stance, [target], min_step_time=0.3, max_height=0.85, **KW)
+    first = within.compute(com, comd)
+    assert within.swinging and within.last_plan.height_range(com, comd)[1] <= 0.85
+    assert first.cop is not None
+    controller = StepStabilizer(stance, [target], min_step_time=0.3, max_height=0.84, **KW)
     with pytest.raises(NoStepFound) as info:
         controller.compute(com, comd)
-    assert info.value.plan.status is StepStatus.HEIGHT_LIMIT and "max_height 0.85 m" in str(info.value)
-    assert controller.limits.max_height == 0.85
+    assert info.value.plan.status is StepStatus.HEIGHT_LIMIT and "max_height 0.84 m" in str(info.value)
+    assert controller.limits.max_height == 0.84

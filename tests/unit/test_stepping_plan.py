@@ -120,6 +120,12 @@ def test_trajectory_stays_at_rest_over_long_horizons(speed, step_time):
     # a state the plan does not bring to rest is integrated as it is: it diverges
     off = plan.trajectory(com, comd + np.array([0.05, 0.0, 0.0]), np.linspace(0.0, 6.0, 61))
     assert np.linalg.norm(off["com"][-1] - rest) > 1.0
+    with pytest.raises(vhip.PlanError, match="does not bring this state to rest"):
+        plan.trajectory(com, comd + np.array([0.05, 0.0, 0.0]), [0.0, 10.0, 30.0])
+    with pytest.raises(vhip.PlanError, match="does not bring this state to rest"):
+        plan.trajectory(com, comd + np.array([0.05, 0.0, 0.0]), [0.0, 15.0])
+    with pytest.raises(vhip.StateError, match="above the stance"):
+        plan.leg_lengths([0.0, 0.0, -0.8], comd)
 
 
 def _pieces(plan, t_end):

@@ -101,16 +101,17 @@ def test_bad_max_leg_length(value):
 
 
 def test_step_stabilizer_keeps_the_legs_within_max_leg_length_or_says_why():
-    """0.9 m/s, 0.3 s swing: every plan stretches the stance leg to ~0.89 m; 0.95 m lets it step."""
+    """0.9 m/s, 0.3 s swing: the controller's latest-step plans stretch the stance leg to ~0.89 m and
+    beyond; with 0.9 m it follows plan_step's profile where they break it, and steps; 0.86 m fits none."""
     stance, target = foot(0.0), foot(0.45)
     com, comd = np.array([0.0, 0.0, 0.8]), np.array([0.9, 0.0, 0.0])
-    controller = StepStabilizer(stance, [target], min_step_time=0.3, max_leg_length=0.95, **KW)
+    controller = StepStabilizer(stance, [target], min_step_time=0.3, max_leg_length=0.9, **KW)
     result = simulate(controller, com, comd, duration=4.0, dt=0.03, stop_at_rest=True)
     assert result.came_to_rest and controller.steps == 1
     touchdown = result.support_switch_times[0]
     times = np.linspace(0.0, touchdown, 301)
     coms = result.states_at(times)[0][:, :3]
-    assert np.linalg.norm(coms - stance.position, axis=1).max() <= 0.95  # the stance leg, as executed
+    assert np.linalg.norm(coms - stance.position, axis=1).max() <= 0.9  # the stance leg, as executed
     tight = StepStabilizer(stance, [target], min_step_time=0.3, max_leg_length=0.86, **KW)
     with pytest.raises(NoStepFound) as info:
         tight.compute(com, comd)

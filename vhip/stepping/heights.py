@@ -141,6 +141,12 @@ def step_height_range(
     return low, high
 
 
+def kernel_arrays(*arrays: Any) -> tuple[NDArray[np.float64], ...]:
+    """Writable contiguous float copies: numba compiles a kernel anew for each array type (a contact's
+    read-only normal is a strided view), so the kernels get the one type their warm-up compiled."""
+    return tuple(np.array(a, dtype=np.float64) for a in arrays)
+
+
 class PlanBounds(NamedTuple):
     """Validated limits every one-step plan is checked against (:func:`plan_bounds`) [m]."""
 
@@ -229,9 +235,9 @@ def plan_excess(
     """:class:`Excess` of a candidate's plan (one :func:`step_extents` for every limit)."""
     n = limits.nb_steps
     low, high, stance_leg, landing_leg, first, touch = step_extents(
-        com, comd, out[: n + 1], out[n + 1 :], limits.grid[0], res.step_time,
-        np.array((res.cop_x, res.cop_y, res.cop_z)), stance.normal, stance.position, contact.position,
-        contact.normal, limits.gravity,
+        *kernel_arrays(com, comd, out[: n + 1], out[n + 1 :], limits.grid[0]), res.step_time,
+        *kernel_arrays((res.cop_x, res.cop_y, res.cop_z), stance.normal, stance.position, contact.position,
+                       contact.normal), limits.gravity,
     )  # fmt: skip
     over, under = high - bounds.max_height, bounds.min_height - low
     height, height_value = (over, high) if over >= under else (under, low)
@@ -261,6 +267,7 @@ __all__ = [
     "Excess",
     "PlanBounds",
     "height_limits",
+    "kernel_arrays",
     "plan_bounds",
     "plan_excess",
     "step_extents",

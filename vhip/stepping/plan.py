@@ -186,24 +186,18 @@ def plan_pairs(
     refused: tuple[float, int, Excess] | None = (
         None  # the plan that leaves its bounds least: (excess [m], index)
     )
+
+    def solve(k: int, latest: bool, out: NDArray[np.float64]) -> StepKernelResult:
+        return StepKernelResult._make(
+            plan_pair(
+                com, comd, verts, len(verts), pairs[k : k + 1], limits.record, limits.grid,
+                data.min_step_time, max_iterations, latest, warm_omega if latest else 0.0, out,
+            )
+        )  # fmt: skip
+
     for k in range(len(pairs)):
         out = np.empty(2 * n + 1)
-        res = StepKernelResult._make(
-            plan_pair(
-                com,
-                comd,
-                verts,
-                len(verts),
-                pairs[k : k + 1],
-                limits.record,
-                limits.grid,
-                data.min_step_time,
-                max_iterations,
-                latest_when_binding,
-                warm_omega,
-                out,
-            )
-        )
+        res = solve(k, latest_when_binding, out)
         if res.code == Code.BELOW_SURFACE:
             elapsed = time.perf_counter() - start
             return _not_found(
@@ -221,6 +215,15 @@ def plan_pairs(
             if bounds is not None:
                 ex = plan_excess(com, comd, out, res, stance, contacts[k], limits, bounds)
                 kind = limit_status(ex)
+                if kind is not None and latest_when_binding and res.code == Code.FEASIBLE:
+                    # the latest-step profile breaks a limit: plan_step's (the first blend towards it
+                    # that lands at the swing time) may keep it
+                    other = np.empty(2 * n + 1)
+                    retry = solve(k, False, other)
+                    if retry.code in (Code.OPTIMAL, Code.FEASIBLE):
+                        ex2 = plan_excess(com, comd, other, retry, stance, contacts[k], limits, bounds)
+                        if limit_status(ex2) is None:
+                            res, out, ex, kind = retry, other, ex2, None
                 if kind is not None:
                     statuses.append(kind.value)
                     excess = max(ex.height, ex.leg, ex.friction)
@@ -260,7 +263,9 @@ def plan_pairs(
 
 
 def _refusal(bounds: PlanBounds, k: int, ex: Excess) -> tuple[StepStatus, str]:
-    """Status and message when every plan leaves its bounds (``k``, ``ex``: the one leaving them least)."""
+    """Status and message when each candidate's plan leaves its bounds (``k``, ``ex``: the one leaving
+    them least). The limits are checked on the plan found, so the message says so."""
+    each = "the plan found to each candidate"
     if ex.height > HEIGHT_TOLERANCE:
         worst = ex.height_value
         side = (
@@ -269,22 +274,22 @@ def _refusal(bounds: PlanBounds, k: int, ex: Excess) -> tuple[StepStatus, str]:
             else f"below min_height {bounds.min_height:g} m"
         )
         message = (
-            f"every one-step plan takes the CoM {side} (the closest, to candidate {k}, reaches "
-            f"{worst:.3f} m above its support): allow more height, or offer other footholds"
+            f"{each} takes the CoM {side} (the closest, to candidate {k}, reaches {worst:.3f} m above "
+            "its support): allow more height, or offer other footholds"
         )
         return StepStatus.HEIGHT_LIMIT, message
     if limit_status(ex) is StepStatus.FRICTION_LIMIT:
         message = (
-            f"every one-step plan needs more friction than mu = {bounds.friction:g} (the closest, to "
-            f"candidate {k}, needs {ex.friction_value:.3g} {ex.friction_when}): a flatter or nearer "
-            "foothold, or more friction"
+            f"{each} needs more friction than mu = {bounds.friction:g} (the closest, to candidate {k}, "
+            f"needs {ex.friction_value:.3g} {ex.friction_when}): a flatter or nearer foothold, or more "
+            "friction"
         )
         return StepStatus.FRICTION_LIMIT, message
     leg = "landing" if ex.landing_leg else "stance"
     message = (
-        f"every one-step plan takes the CoM further than max_leg_length {bounds.max_leg_length:g} m from a "
-        f"foot (the closest, to candidate {k}, reaches {ex.leg_value:.3f} m from the {leg} contact's "
-        "point): offer nearer footholds, or allow a longer leg"
+        f"{each} takes the CoM further than max_leg_length {bounds.max_leg_length:g} m from a foot (the "
+        f"closest, to candidate {k}, reaches {ex.leg_value:.3f} m from the {leg} contact's point): offer "
+        "nearer footholds, or allow a longer leg"
     )
     return StepStatus.REACH_LIMIT, message
 

@@ -16,12 +16,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from .. import _validation as check
-from ..exceptions import PlanError, ProblemError
+from ..exceptions import PlanError, ProblemError, StateError
 from ..model.contact import Contact
 from ..model.pendulum import integrate
 from ..problem.solution import CaptureSolution
 from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
-from .heights import Excess, step_extents
+from .heights import Excess, kernel_arrays, step_extents
 
 
 class StepStatus(str, enum.Enum):
@@ -116,7 +116,8 @@ class StepPlan:
             0 before the switch, 1 after).
 
         Raises:
-            PlanError: No plan, or a bad time grid.
+            PlanError: No plan, a bad time grid, or a state the plan does not bring to rest whose
+                open-loop motion leaves +-1e9 m within ``times``.
         """
         if not self.found or self.solution is None:
             raise PlanError(f"no step plan to follow (status {self.status.value})")
@@ -153,11 +154,22 @@ class StepPlan:
                 if tail is not None:
                     c, v = _tail_state(tail, cop, lam, gravity, nxt)
                 else:
-                    c, v = integrate(c, v, cop, lam, nxt - now, gravity)
+                    try:
+                        c, v = integrate(c, v, cop, lam, nxt - now, gravity)
+                    except StateError:  # the open loop diverged past 1e9 m: not the plan's state
+                        raise PlanError(
+                            f"the CoM diverges under this plan (beyond 1e9 m before t = {nxt:.3g} s): it "
+                            "does not bring this state to rest; plan from it instead (plan_step)"
+                        ) from None
                 now = nxt
             while k_out < len(t) and t[k_out] <= mark:
                 out_c[k_out], out_v[k_out] = c, v
                 k_out += 1
+        if not (np.all(np.abs(out_c) < 1e9) and np.all(np.abs(out_v) < 1e9)):
+            raise PlanError(
+                f"the CoM diverges under this plan (beyond 1e9 m by t = {t[-1]:.3g} s): it does not bring "
+                "this state to rest; plan from it instead (plan_step)"
+            )
         support = (t >= self.step_time).astype(float)
         cop = np.where(support[:, None] > 0.0, self.cop_landing, self.cop_takeoff)
         return {
@@ -175,7 +187,7 @@ class StepPlan:
 
         Raises:
             PlanError: No plan.
-            StateError: A CoM state that is not two finite 3-vectors.
+            StateError: A CoM state that is not two finite 3-vectors, or a CoM not above the stance.
         """
         low, high, *_ = self._extents(com, comd)
         return low, high
@@ -187,7 +199,7 @@ class StepPlan:
 
         Raises:
             PlanError: No plan.
-            StateError: A CoM state that is not two finite 3-vectors.
+            StateError: A CoM state that is not two finite 3-vectors, or a CoM not above the stance.
         """
         _, _, stance, landing, _, _ = self._extents(com, comd)
         return stance, landing
@@ -195,7 +207,11 @@ class StepPlan:
     def _extents(self, com: ArrayLike, comd: ArrayLike) -> tuple[float, ...]:
         if not self.found or self.solution is None:
             raise PlanError(f"no step plan to follow (status {self.status.value})")
-        return _plan_extents(self, check.vector3("com", com), check.vector3("comd", comd))
+        c = check.vector3("com", com)
+        assert self.stance is not None
+        if not self.stance.height_above(c) > 0.0:
+            raise StateError("com", c.tolist(), "must be above the stance surface")
+        return _plan_extents(self, c, check.vector3("comd", comd))
 
 
 FRICTION_TOLERANCE = 1e-9
@@ -255,9 +271,9 @@ def _plan_extents(plan: StepPlan, com: NDArray[np.float64], comd: NDArray[np.flo
     sol = plan.solution
     assert sol.phi is not None and sol.lambdas is not None
     return step_extents(
-        com, comd, sol.phi, sol.lambdas, np.ascontiguousarray(sol.problem.s), plan.step_time,
-        np.asarray(plan.cop_takeoff, float), plan.stance.normal, plan.stance.position,
-        np.asarray(plan.cop_landing, float), plan.contact.normal, sol.problem.gravity,
+        *kernel_arrays(com, comd, sol.phi, sol.lambdas, sol.problem.s), plan.step_time,
+        *kernel_arrays(plan.cop_takeoff, plan.stance.normal, plan.stance.position, plan.cop_landing,
+                       plan.contact.normal), sol.problem.gravity,
     )  # fmt: skip
 
 
