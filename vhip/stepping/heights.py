@@ -1,4 +1,4 @@
-r"""CoM height and leg lengths along a one-step plan: its extremes above the contact in use (exact).
+r"""CoM height, leg lengths and friction along a one-step plan, and the plan limits checked on them (exact).
 
 Before touchdown the height :math:`\bar{z}` is measured above the stance plane, after it above the
 landing contact's plane, each as Eq. (7) (the vertical distance to the plane). On a segment of
@@ -8,7 +8,8 @@ segment are closed-form (:func:`vhip.problem.timing.segment_height_range`). The 
 integrated exactly (Eq. 1, constant CoP and stiffness on each piece) to the touchdown, where the
 reference plane changes. The distance from the CoM to the point of the contact in use (the
 stance point until touchdown, the landing point from it on: the legs' lengths) has its closed-form
-maximum on each piece too (:func:`vhip.problem.timing.segment_max_distance`).
+maximum on each piece too (:func:`vhip.problem.timing.segment_max_distance`), and the friction the
+contact force needs (:func:`vhip.model.frame.friction_ratio`) is taken now, at touchdown and at rest.
 :class:`vhip.stepping.StepPlan` ``.height_range`` / ``.leg_lengths`` and the planner's
 ``max_height`` / ``min_height`` / ``max_leg_length`` use it.
 """

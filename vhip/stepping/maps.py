@@ -162,8 +162,8 @@ def foothold_map(
     Robot limits (``max_height``, ``min_height``, ``max_leg_length``, ``friction``, as in
     :func:`vhip.stepping.plan_step`): the verdicts do not know them, so each capturable foothold
     is also planned and its plan checked (:attr:`FootholdMap.within_limits`). That costs a plan per
-    capturable foothold: about 10 us each without a swing-time limit, up to 2 ms where the limit
-    binds.
+    capturable foothold: about 0.3 ms each without a swing-time limit (the plan, a Contact and the
+    check), up to 2 ms where the limit binds.
 
     Raises:
         ProblemError: Bad parameters or grid (naming the field).
@@ -176,6 +176,7 @@ def foothold_map(
     data = setup(target_height, lambda_min, lambda_max, min_step_time, nb_steps, gravity, cop_margin)
     check_point_margin(grid.template(), data.cop_margin, "the grid's footholds")
     cop_vertices(stance, data.cop_margin)  # raises if the margin empties the stance polygon
+    bounds = plan_bounds(data, stance, min_height, max_height, max_leg_length, friction)
     c = check.vector3("com", com)[None, :]
     v = check.vector3("comd", comd)[None, :]
     points = grid.points()
@@ -193,7 +194,6 @@ def foothold_map(
     elapsed = time.perf_counter() - start
     codes = codes.reshape(grid.shape)
     codes[overlap.reshape(grid.shape)] = OVERLAP
-    bounds = plan_bounds(data, stance, min_height, max_height, max_leg_length, friction)
     within, limits_elapsed = None, 0.0
     if bounds is not None:
         start = time.perf_counter()
