@@ -229,11 +229,15 @@ def plan_excess(
     out: NDArray[np.float64],
     res: StepKernelResult,
     stance: Contact,
-    contact: Contact,
+    contact: Contact | Any,
     limits: Any,
     bounds: PlanBounds,
 ) -> Excess:
-    """:class:`Excess` of a candidate's plan (one :func:`step_extents` for every limit)."""
+    """:class:`Excess` of a candidate's plan (one :func:`step_extents` for every limit).
+
+    ``contact``: the landing contact, or anything with its ``position`` and ``normal`` (a map's
+    footholds share one normal, so no :class:`vhip.Contact` is built per foothold).
+    """
     n = limits.nb_steps
     low, high, stance_leg, landing_leg, first, touch = step_extents(
         *kernel_arrays(com, comd, out[: n + 1], out[n + 1 :], limits.grid[0]), res.step_time,

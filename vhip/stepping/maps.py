@@ -14,7 +14,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -162,8 +162,8 @@ def foothold_map(
     Robot limits (``max_height``, ``min_height``, ``max_leg_length``, ``friction``, as in
     :func:`vhip.stepping.plan_step`): the verdicts do not know them, so each capturable foothold
     is also planned and its plan checked (:attr:`FootholdMap.within_limits`). That costs a plan per
-    capturable foothold: about 0.3 ms each without a swing-time limit (the plan, a Contact and the
-    check), up to 2 ms where the limit binds.
+    capturable foothold: about 70 us each (the plan and its check) without a swing-time limit, up
+    to 2 ms where the limit binds.
 
     Raises:
         ProblemError: Bad parameters or grid (naming the field).
@@ -215,6 +215,13 @@ def foothold_map(
     )
 
 
+class _Foothold(NamedTuple):
+    """What :func:`vhip.stepping.heights.plan_excess` reads of a landing contact."""
+
+    position: NDArray[np.float64]
+    normal: NDArray[np.float64]
+
+
 def _within_limits(
     stance: Contact,
     grid: FootholdGrid,
@@ -232,6 +239,7 @@ def _within_limits(
     verts = cop_vertices(stance, data.cop_margin)
     out = np.empty(2 * n + 1)
     within = np.zeros(len(points), dtype=bool)
+    normal = grid.template().normal  # one plane for the whole grid
     for i in np.flatnonzero(capturable):
         res = StepKernelResult._make(
             plan_pair(
@@ -240,7 +248,7 @@ def _within_limits(
             )
         )  # fmt: skip
         if res.code in (Code.OPTIMAL, Code.FEASIBLE):
-            ex = plan_excess(com, comd, out, res, stance, grid.template(points[i]), limits, bounds)
+            ex = plan_excess(com, comd, out, res, stance, _Foothold(points[i], normal), limits, bounds)
             within[i] = limit_status(ex) is None
     return within
 
