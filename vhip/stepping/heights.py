@@ -127,25 +127,15 @@ def step_extents(
     return low, high, legs[0], legs[1], first, touch
 
 
-@jit
-def step_height_range(
-    com, comd, phi, lambdas, s, step_time, takeoff, stance_normal, landing, landing_normal, gravity
-) -> tuple[float, float]:
-    r"""Lowest and highest CoM height [m] above the contact in use along a one-step plan, for t >= 0.
-
-    The first two values of :func:`step_extents` (arguments alike, without the stance point).
-    """
-    low, high, _, _, _, _ = step_extents(
-        com, comd, phi, lambdas, s, step_time, takeoff, stance_normal, takeoff, landing, landing_normal,
-        gravity,
-    )  # fmt: skip
-    return low, high
-
-
 def kernel_arrays(*arrays: Any) -> tuple[NDArray[np.float64], ...]:
-    """Writable contiguous float copies: numba compiles a kernel anew for each array type (a contact's
-    read-only normal is a strided view), so the kernels get the one type their warm-up compiled."""
-    return tuple(np.array(a, dtype=np.float64) for a in arrays)
+    """The arrays as writable contiguous floats (copies where they are not): numba compiles a kernel
+    anew for each array type (a contact's read-only normal is a strided view), so the kernels get the
+    one type their warm-up compiled."""
+    return tuple(a if _kernel_ready(a) else np.array(a, dtype=np.float64) for a in arrays)
+
+
+def _kernel_ready(a: Any) -> bool:
+    return isinstance(a, np.ndarray) and a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable
 
 
 class PlanBounds(NamedTuple):
@@ -192,14 +182,6 @@ def plan_bounds(
         math.inf if max_leg_length is None else max_leg_length,
         math.inf if friction is None else friction,
     )
-
-
-def height_limits(
-    data: StepSetup, stance: Contact, min_height: Any, max_height: Any
-) -> tuple[float, float] | None:
-    """Validated ``(min_height, max_height)`` [m] (-inf / inf for a missing one), or None for neither."""
-    bounds = plan_bounds(data, stance, min_height, max_height)
-    return None if bounds is None else (bounds.min_height, bounds.max_height)
 
 
 class Excess(NamedTuple):
@@ -262,19 +244,17 @@ def _warmup() -> None:
     lambdas = np.array([9.81 / 0.8, 11.0, 13.0])
     phi = np.concatenate(([0.0], np.cumsum(lambdas * (s[1:] ** 2 - s[:-1] ** 2))))
     up = np.array([0.0, 0.0, 1.0])
-    step_height_range(
+    step_extents(
         np.array([0.0, 0.0, 0.8]), np.array([0.5, 0.0, 0.0]), phi, lambdas, s, 0.2,
-        np.zeros(3), up, np.array([0.3, 0.0, 0.0]), up, 9.81,
+        np.zeros(3), up, np.zeros(3), np.array([0.3, 0.0, 0.0]), up, 9.81,
     )  # fmt: skip
 
 
 __all__ = [
     "Excess",
     "PlanBounds",
-    "height_limits",
     "kernel_arrays",
     "plan_bounds",
     "plan_excess",
     "step_extents",
-    "step_height_range",
 ]

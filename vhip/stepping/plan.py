@@ -61,7 +61,7 @@ from ..problem.status import STATUS_OF_CODE, Code, SolutionStatus
 from ..solvers.dedicated.cycle3d import HEIGHT_TOLERANCE
 from ..solvers.dedicated.kernel import MAX_ITERATIONS
 from .capturable import StepSetup, landing_pairs, setup
-from .heights import Excess, PlanBounds, height_limits, plan_bounds, plan_excess
+from .heights import Excess, PlanBounds, plan_bounds, plan_excess
 from .model import check_stance, cop_vertices
 from .plan_kernel import StepKernelResult, plan_pair
 from .step_plan import StepPlan, StepStatus, limit_status
@@ -414,7 +414,6 @@ __all__ = [
     "StepPlan",
     "StepStatus",
     "candidate_contacts",
-    "height_limits",
     "plan_pairs",
     "plan_step",
 ]
