@@ -65,15 +65,16 @@ def test_finer_swing_grid_reaches_the_first_cycle_limit(name, distance, step_tim
     """Replanning on the grid of N alone loses swing time; the 2N grid brings the limit state to rest.
 
     At the first-cycle limit the swing replans at N = 10 fall short of the swing time left (the
-    grid in s moves along the trajectory), the default ``swing_refinements`` finds a plan at N = 20.
+    grid in s moves along the trajectory), the default ``swing_refinements`` finds a plan at N = 20;
+    without it, holding the last plan found (``hold``) through those cycles lands too.
     """
     stance, target, com = study.scenario(name, distance)
     first_cycle = study.verdict_range(name, distance, step_time, study.speeds(1.3, 2.4))[1]
 
-    def run(refinements, speed):
+    def run(refinements, speed, hold=True):
         controller = vhip.StepStabilizer(
             stance, [target], min_step_time=step_time, dt=study.DT, swing_refinements=refinements,
-            cop_margin=study.NOTES_COP_MARGIN, **KW,
+            cop_margin=study.NOTES_COP_MARGIN, hold=hold, **KW,
         )  # fmt: skip
         grids = set()
         compute = controller.compute
@@ -89,17 +90,22 @@ def test_finer_swing_grid_reaches_the_first_cycle_limit(name, distance, step_tim
         return result, grids, controller
 
     refined, grids, controller = run((2,), first_cycle)
-    assert study.came_to_rest(refined) and grids == {10, 20}
+    assert study.came_to_rest(refined) and grids == {10, 20} and controller.held_cycles == 0
     assert touchdown_time(refined) >= step_time - 1e-9
     check_controls(refined)
     # the cycle that moved to 2N planned twice: one entry per cycle, the sum of its plans
     cycles, plans = controller.cycle_plan_times, controller.plan_times
     assert 0 < len(cycles) < len(plans)
     assert sum(cycles) == pytest.approx(sum(plans), rel=1e-12)
-    coarse, grids, controller = run((), first_cycle)
+    coarse, grids, controller = run((), first_cycle, hold=False)
     assert not study.came_to_rest(coarse) and grids == {10}
     # the failing cycle tried the committed foothold, then the other footholds
     assert len(controller.cycle_plan_times) == len(controller.plan_times) - 1
+    # without the finer grid, holding the last plan found through the cycles with none also lands
+    held, grids, controller = run((), first_cycle)
+    assert study.came_to_rest(held) and grids == {10} and controller.held_cycles > 0
+    assert touchdown_time(held) >= step_time - 1e-9
+    check_controls(held)
     too_fast, _, _ = run((2,), round(first_cycle + 0.01, 2))  # the step is decided on the grid of N
     assert not study.came_to_rest(too_fast)
 

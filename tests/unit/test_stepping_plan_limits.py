@@ -118,6 +118,60 @@ def test_step_stabilizer_keeps_the_legs_within_max_leg_length_or_says_why():
     assert info.value.plan.status is StepStatus.REACH_LIMIT and "max_leg_length 0.86 m" in str(info.value)
 
 
+@pytest.mark.parametrize("limit", [{"max_leg_length": 0.87}, {"max_leg_length": 0.89}, {"max_height": 0.86}])
+def test_step_stabilizer_holds_its_plan_where_a_replan_breaks_a_limit(limit):
+    """0.9 m/s, 0.3 s swing, a limit just above the first plan's: a later cycle's replans (a new grid in
+    s) break the limit where the plan the CoM follows does not. The controller holds that plan through
+    those cycles, lands, comes to rest and keeps the limit as executed; without ``hold`` it commits to
+    the step and gives it up a few cycles later."""
+    stance, target = foot(0.0), foot(0.45)
+    com, comd = np.array([0.0, 0.0, 0.8]), np.array([0.9, 0.0, 0.0])
+    controller = StepStabilizer(stance, [target], min_step_time=0.3, **limit, **KW)
+    result = simulate(controller, com, comd, duration=4.0, dt=0.03, stop_at_rest=True)
+    assert result.came_to_rest and controller.steps == 1 and controller.held_cycles > 0
+    touchdown = result.support_switch_times[0]
+    before = np.linspace(0.0, touchdown, 601)
+    after = np.linspace(touchdown, result.final_time, 2001)
+    coms = result.states_at(before)[0]
+    landed = result.states_at(after)[0]
+    if "max_leg_length" in limit:
+        bound = limit["max_leg_length"]
+        assert np.linalg.norm(coms - stance.position, axis=1).max() <= bound
+        assert np.linalg.norm(landed - target.position, axis=1).max() <= bound
+    else:
+        assert max(coms[:, 2].max(), landed[:, 2].max()) <= limit["max_height"]
+    strict = StepStabilizer(stance, [target], min_step_time=0.3, hold=False, **limit, **KW)
+    gave_up = simulate(strict, com, comd, duration=4.0, dt=0.03, stop_at_rest=True)
+    assert not gave_up.came_to_rest and strict.steps == 0 and strict.held_cycles == 0
+    assert gave_up.final_time > 0.0 and "no step" in gave_up.failure  # committed, then refused
+
+
+def test_swing_applies_the_plans_mean_stiffness_over_the_cycle():
+    """The profile switches stiffness within a cycle: the swing's lambda is its mean over the cycle."""
+    stance, target = foot(0.0), foot(0.45)
+    com, comd = np.array([0.0, 0.0, 0.8]), np.array([0.95, 0.0, 0.0])
+    controller = StepStabilizer(stance, [target], min_step_time=0.3, **KW)
+    c, v = com, comd
+    checked = 0
+    for _ in range(12):
+        controls = controller.compute(c, v)
+        plan = controller.last_plan
+        if controller.steps or not plan.found:
+            break
+        mean = plan.solution.lambda_from_t((np.arange(30000) + 0.5) * 1e-6).mean()  # midpoints, 1 us
+        assert controls.lambda_i == pytest.approx(mean, rel=1e-3)
+        checked += plan.solution.lambda_from_t([0.0])[0] != plan.solution.lambda_from_t([0.03])[0]
+        c, v = integrate_unchecked(c, v, np.asarray(controls.cop), controls.lambda_i, 0.03, G)
+    assert checked > 0  # some cycles do switch stiffness within the cycle
+
+
+@pytest.mark.parametrize("value", [1, "yes", None])
+def test_bad_hold(value):
+    with pytest.raises(vhip.ProblemError) as info:
+        StepStabilizer(foot(0.0), [foot(0.45)], hold=value, **KW)
+    assert info.value.field == "hold"
+
+
 def _ratio(c, p, contact):
     """Tangential over normal part of lambda (c - p) on ``contact``."""
     d = np.asarray(c) - np.asarray(p)

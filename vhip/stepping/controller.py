@@ -12,13 +12,16 @@ Each control cycle (period ``dt``):
    recomputed every cycle from the measured state, with the swing time left
    (``min_step_time`` minus the time since lift-off; on a stair rounded up
    to whole cycles) as its minimum step time; its takeoff CoP (on the
-   stance foot) and stiffness are applied. When no plan on the grid of N
+   stance foot) and its stiffness, averaged over the cycle (the profile
+   may switch stiffness within it), are applied. When no plan on the grid of N
    touches down late enough, the finer grids of ``swing_refinements`` (2N
    by default) are tried in turn, and the finer one is kept until
    touchdown: replanning shifts the grid in s along the trajectory, and at
-   N = 10 that alone can lose more swing time than a cycle lasts. Should the
-   committed foothold stop working, every candidate is tried again (the
-   swing foot is redirected).
+   N = 10 that alone can lose more swing time than a cycle lasts. When no
+   grid has a plan (or each breaks a robot limit), the last plan found is
+   followed on while the state is on it (``hold``). Should the committed
+   foothold stop working, every candidate is tried again (the swing foot is
+   redirected).
 3. **Touchdown** at the planned step time. On flat ground a step due within
    the cycle lands within it: the controls carry a
    :class:`vhip.control.Touchdown` (time, landing contact, landing CoP;
@@ -47,6 +50,7 @@ import itertools
 import math
 from collections import deque
 from collections.abc import Sequence
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -57,7 +61,7 @@ from ..control.base import Controller, ControllerLimits
 from ..control.controls import Controls, Touchdown
 from ..control.stabilizer import DEFAULT_COP_MARGIN, DEFAULT_REST_TOLERANCE, check_robot_limits
 from ..control.stabilizer3d import Stabilizer3D
-from ..exceptions import NoSolutionFound, ProblemError
+from ..exceptions import NoSolutionFound, ProblemError, VHIPError
 from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
@@ -79,6 +83,10 @@ SWING_REFINEMENTS = (2,)
 """Default multiples of N of the finer grids a swing replan tries when the grid of N falls short
 (2N: a binding plan takes about 4x that of N, measured 5.7-7.6 ms at 2N = 20 against 1.5-1.9 ms at
 N = 10, docs/notes/stepping.md)."""
+
+HOLD_TOLERANCE = (0.005, 0.05)
+"""How far [m], [m/s] the measured CoM state may be from the committed plan's prediction for a swing
+to keep following that plan when a replan finds none (:class:`StepStabilizer`, swing phase)."""
 
 
 class NoStepFound(NoSolutionFound):
@@ -150,6 +158,13 @@ class StepStabilizer(Controller):
             and every step plan is checked as :func:`vhip.stepping.plan_step` does (its first
             force, the force at touchdown and at rest on the landing contact; status
             ``friction_limit``). It must allow resting on every contact.
+        hold: In a swing, when a cycle's replan finds no plan (a robot limit broken, or no
+            profile late enough on the grids), keep following the last plan found, shifted by the
+            time since, while the state is on it (within :data:`HOLD_TOLERANCE` of its
+            prediction) and before its touchdown (:attr:`held_cycles` counts those cycles).
+            Replanning puts a new grid in s on the remaining motion, and near a limit the plans
+            on it can break the limit where the plan the CoM follows does not: without this, the
+            controller could commit to a step and give it up a few cycles later.
 
     Raises:
         ProblemError: A bad parameter (naming it): candidates that are not
@@ -181,6 +196,7 @@ class StepStabilizer(Controller):
         cop_margin: float = DEFAULT_COP_MARGIN,
         max_leg_length: float | None = None,
         friction: float | None = None,
+        hold: bool = True,
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(
@@ -194,6 +210,7 @@ class StepStabilizer(Controller):
         self.criterion = check.choice("criterion", criterion, CRITERIA)
         self.sequence = check.boolean("sequence", sequence)
         self.lookahead = check.boolean("lookahead", lookahead)
+        self.hold = check.boolean("hold", hold)
         self.step_duration = check.nonnegative("step_duration", step_duration, unit="s")
         self.swing_refinements = _refinements(swing_refinements, self._data.limits.nb_steps)
         finer = (self._data.limits.nb_steps * m for m in self.swing_refinements)
@@ -267,6 +284,9 @@ class StepStabilizer(Controller):
         self._landed = False
         self._warm_omega = 0.0
         self._level = 0  # index in self._grids of the grid of the swing plans
+        # the swing's last plan found: (plan, CoM, CoM velocity when made, time since [s])
+        self._held: tuple[StepPlan, Any, Any, float] | None = None
+        self.held_cycles = 0
 
     @property
     def min_step_time(self) -> float:
@@ -375,6 +395,10 @@ class StepStabilizer(Controller):
             )
         if plan is None or not plan.found:
             plan = self._replan(c, v)
+        if not plan.found:
+            held = self._hold(c, v)
+            if held is not None:
+                return held
         if not plan.found and not self.sequence:
             others = self._footholds()
             plan = self._plan(others, c, v, self._remaining(others))
@@ -388,6 +412,7 @@ class StepStabilizer(Controller):
         self.stance = landing
         self.target = None
         self.swing_time = 0.0
+        self._held = None
         self._level = 0
         self.steps += 1
         if self.sequence:
@@ -509,7 +534,43 @@ class StepStabilizer(Controller):
         self._cycle_plans += 1
         return plan
 
-    def _swing(self, com: Any, comd: Any, plan: StepPlan) -> Controls:
+    def _hold(self, com: Any, comd: Any) -> Controls | None:
+        """The swing's last plan found, shifted by the time since, when this cycle's replan finds none.
+
+        Replanning puts a new grid in s on the remaining motion, and on the grid of N the plans
+        of one cycle can break a robot limit (or land too early) where the plan of the cycle
+        before, which the CoM is following, does not. That plan still holds while the state
+        is on it (within :data:`HOLD_TOLERANCE` of its prediction) and before its touchdown:
+        its takeoff CoP, and the stiffness it has now. None when it does not hold.
+        """
+        if self._held is None or not self.hold:
+            return None
+        plan, com0, comd0, elapsed = self._held
+        if not elapsed < plan.step_time or plan.solution is None:
+            return None
+        try:
+            predicted = plan.trajectory(com0, comd0, [elapsed])
+        except VHIPError:
+            return None
+        if (
+            np.linalg.norm(predicted["com"][0] - com) > HOLD_TOLERANCE[0]
+            or np.linalg.norm(predicted["comd"][0] - comd) > HOLD_TOLERANCE[1]
+        ):
+            return None
+        solution = plan.solution
+        shifted = replace(
+            plan,
+            step_time=plan.step_time - elapsed,
+            lambda_i=_mean_stiffness(solution, elapsed, min(elapsed + self.dt, plan.step_time)),
+            omega_i=float(solution.omega_from_t([elapsed])[0]),
+        )
+        self.held_cycles += 1
+        controls = self._swing(com, comd, shifted, held=True)
+        if self._held is not None:
+            self._held = (plan, com0, comd0, elapsed + self.dt)
+        return controls
+
+    def _swing(self, com: Any, comd: Any, plan: StepPlan, held: bool = False) -> Controls:
         """Follow a found plan this cycle; the foot lands now, within this cycle, or later.
 
         On flat ground a step due within the cycle lands at its planned time: the controls
@@ -532,7 +593,11 @@ class StepStabilizer(Controller):
         margin = self._data.cop_margin
         if self.stance.margin_unchecked(cop) < margin - COP_TOLERANCE:
             cop = self.stance.project_inside(cop, margin)
-        lam = min(max(plan.lambda_i, self.lambda_min), self.lambda_max)
+        lam = plan.lambda_i
+        if not held and plan.solution is not None:
+            # the profile's stiffness may switch within the cycle: apply its mean over the cycle
+            lam = _mean_stiffness(plan.solution, 0.0, min(self.dt, due))
+        lam = min(max(lam, self.lambda_min), self.lambda_max)
         solution = plan.solution
         controls = Controls(
             cop=cop,
@@ -549,6 +614,8 @@ class StepStabilizer(Controller):
         )
         if touchdown is not None:
             self._switch_support(plan.contact)
+        elif not held:
+            self._held = (plan, com, comd, self.dt)
         return controls
 
     def __repr__(self) -> str:
@@ -556,6 +623,17 @@ class StepStabilizer(Controller):
             f"StepStabilizer(stance={self.stance.position.tolist()}, candidates={len(self.candidates)}, "
             f"min_step_time={self.min_step_time!r}, sequence={self.sequence})"
         )
+
+
+def _mean_stiffness(solution: Any, start: float, end: float) -> float:
+    """Mean stiffness [s^-2] of a capture solution over the times [start, end] [s] (its profile is
+    piecewise constant in time, switching at ``solution.switch_times``)."""
+    switches = solution.switch_times
+    marks = np.union1d([start, end], switches[(switches > start) & (switches < end)])
+    if not marks[-1] > marks[0]:
+        return float(solution.lambda_from_t([start])[0])
+    widths = np.diff(marks)
+    return float(np.dot(solution.lambda_from_t(marks[:-1] + 0.5 * widths), widths) / (marks[-1] - marks[0]))
 
 
 def _refinements(value: Any, nb_steps: int) -> tuple[int, ...]:
