@@ -10,6 +10,7 @@ as a file descriptor, never unbounded work.
 from __future__ import annotations
 
 import itertools
+import json
 import math
 import os
 import sys
@@ -173,6 +174,19 @@ def test_save_json_rejects_unwritable_locations_and_writes_path_likes(run, tmp_p
     target = tmp_path / "run.json"
     assert run.save_json(target) == str(target)  # a pathlib.Path is fine, the path returned as str
     assert target.stat().st_size > 100
+
+
+def test_save_json_keeps_settings_and_rejects_bad_ones(run, tmp_path):
+    target = tmp_path / "run.json"
+    settings = {"max_leg_length": 0.9, "scenario": "B", "push": [[0.1, 0.5]], "friction": None}
+    run.save_json(target, settings)
+    assert json.loads(target.read_text())["settings"] == settings
+    assert "settings" not in run.to_dict()
+    for bad in ({"mu": math.nan}, {"mu": math.inf}, {1: 0.5}, {"contact": object()}, [("mu", 0.5)]):
+        with pytest.raises(vhip.ProblemError) as info:
+            run.save_json(tmp_path / "bad.json", bad)
+        assert info.value.field == "settings"
+    assert not (tmp_path / "bad.json").exists()  # checked before anything is written
 
 
 # --- videos ---------------------------------------------------------------------------------------

@@ -305,6 +305,25 @@ def stabilizer_of(args: argparse.Namespace, contact: Any, **kwargs: Any) -> Any:
     )  # fmt: skip
 
 
+def run_settings(args: argparse.Namespace) -> dict[str, Any]:
+    """The command's options that JSON can hold (numbers, strings, lists, None), for ``--json``."""
+    settings = {}
+    for name, value in sorted(vars(args).items()):
+        if isinstance(value, tuple):
+            value = list(value)
+        if (
+            value is None
+            or isinstance(value, (bool, int, str))
+            or (isinstance(value, float) and math.isfinite(value))
+        ):
+            settings[name] = value
+        elif isinstance(value, list) and all(
+            isinstance(x, (bool, int, str)) or (isinstance(x, float) and math.isfinite(x)) for x in value
+        ):
+            settings[name] = value
+    return settings
+
+
 def write_text(path: str, text: str) -> None:
     """Write a text file (checked before the long work); RenderError if it fails now."""
     try:

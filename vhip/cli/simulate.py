@@ -24,6 +24,7 @@ from ._common import (
     paper_velocity,
     pushes_of,
     require_plot_extra,
+    run_settings,
     stabilizer_of,
     target_height,
 )
@@ -133,7 +134,7 @@ def run(args: argparse.Namespace) -> int:
                       rest_tolerance=args.rest_tolerance, stop_at_rest=args.controller == "2d")  # fmt: skip
     print(summary(args, controller, result, comd))
     if args.json is not None:
-        print(f"  saved              {result.save_json(args.json)}")
+        print(f"  saved              {result.save_json(args.json, run_settings(args))}")
     if args.plot is not None:
         from ..viz.run_plots import save_run_figure
 

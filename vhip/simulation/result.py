@@ -368,8 +368,23 @@ class SimulationResult:
         )
         return RunMetrics(values)
 
-    def to_dict(self) -> dict[str, Any]:
-        """Time series, contacts, pushes and metrics as a JSON-friendly dict."""
+    def to_dict(self, settings: Mapping[str, Any] | None = None) -> dict[str, Any]:
+        """Time series, contacts, pushes and metrics as a JSON-friendly dict.
+
+        Args:
+            settings: What the run was made with (a controller's limits, a command's options), kept
+                as ``"settings"`` (JSON values only); None: no such entry.
+
+        Raises:
+            ProblemError: ``settings`` that is not a mapping with string keys, or holds a value JSON
+                cannot write (or a non-finite number).
+        """
+        data = self._series()
+        if settings is not None:
+            data["settings"] = _settings(settings)
+        return data
+
+    def _series(self) -> dict[str, Any]:
         return {
             "dt": self.dt,
             "t": self.t.tolist(),
@@ -404,10 +419,11 @@ class SimulationResult:
             "metrics": dict(self.metrics),
         }
 
-    def save_json(self, path: str | os.PathLike[str]) -> str:
+    def save_json(self, path: str | os.PathLike[str], settings: Mapping[str, Any] | None = None) -> str:
         """Write :meth:`to_dict` to a JSON file; returns the path as a ``str``.
 
         Args:
+            settings: As :meth:`to_dict` (checked before anything is written).
             path: A ``str`` or ``os.PathLike`` (any suffix). ``None``, numbers
                 (an integer is never taken as a file descriptor), ``bytes``,
                 an empty path, a NUL character, an existing folder, a missing
@@ -419,13 +435,27 @@ class SimulationResult:
                 (output files always raise RenderError, JSON included).
         """
         text = check.output_path("path", path)
-        data = self.to_dict()
+        data = self.to_dict(settings)
         try:
             with open(text, "w", encoding="utf-8") as handle:
                 json.dump(data, handle, indent=1)
         except OSError as exc:
             raise RenderError(f"cannot write {text!r}: {exc.strerror or exc}") from None
         return text
+
+
+def _settings(settings: Any) -> dict[str, Any]:
+    """A checked copy of a run's settings (string keys, finite JSON values)."""
+    if not isinstance(settings, Mapping) or not all(isinstance(k, str) for k in settings):
+        raise ProblemError("settings", repr(settings)[:80], "must be a mapping with string keys")
+    copy = dict(settings)
+    try:
+        json.dumps(copy, allow_nan=False)
+    except (TypeError, ValueError) as exc:
+        raise ProblemError(
+            "settings", repr(settings)[:80], f"must hold finite JSON values only ({exc})"
+        ) from None
+    return copy
 
 
 __all__ = ["RunMetrics", "SimulationResult", "distance_to_rest_segment", "is_at_rest"]
