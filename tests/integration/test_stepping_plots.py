@@ -101,3 +101,29 @@ def test_animation_legend_names_each_item_once(tmp_path, monkeypatch):
     assert len(labels) == 1
     assert labels[0].count(r"contact point $r_f$") == 1
     assert len(labels[0]) == len(set(labels[0]))
+
+
+def test_step_figure_of_a_run_that_failed_at_its_first_cycle(tmp_path, monkeypatch):
+    """No control cycle: the figure still shows the start state, its velocity and the footholds offered,
+    and says why the time series are empty."""
+    from matplotlib.figure import Figure
+
+    from vhip.viz.step_plots import save_step_figure
+
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    offered = [vhip.Contact([0.45, y, 0], half_sizes=(0.12, 0.06)) for y in (-0.15, 0.15)]
+    controller = vhip.StepStabilizer(stance, offered, **KW)
+    result = vhip.simulate(controller, [0, 0, 0.8], [3.0, 0, 0], duration=1.0)
+    assert len(result.t) == 0 and "too_fast" in result.failure
+    saved = []
+    monkeypatch.setattr(Figure, "savefig", lambda fig, path, **kw: saved.append(fig))
+    save_step_figure(result, tmp_path / "failed.png", candidates=offered)
+    top, side, *series = saved[0].axes
+    labels = top.get_legend_handles_labels()[1]
+    assert "candidate foothold (not used)" in labels and "CoM at the start" in labels
+    assert sum(line.get_linestyle() == "--" for line in top.lines) == len(offered)
+    assert top.get_xlim()[1] >= 0.75  # the velocity arrow (0.25 s at 3 m/s) is inside the view
+    assert all("no control cycle" in " ".join(t.get_text() for t in ax.texts) for ax in series)
+    with pytest.raises(vhip.ProblemError) as info:
+        save_step_figure(result, tmp_path / "bad.png", candidates=[offered[0], (0.45, 0.0, 0.0)])
+    assert info.value.field == "candidates[1]"

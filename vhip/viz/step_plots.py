@@ -20,7 +20,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from ..exceptions import RenderError
+from ..exceptions import ProblemError, RenderError
+from ..model.contact import Contact
 from ..simulation.result import SimulationResult
 from ..stepping.maps import FootholdMap
 from .animation import animate_run
@@ -45,13 +46,46 @@ def _draw_feet_top(ax: Any, contacts: list) -> None:
         ax.plot(*contact.position[:2], "+", color="k", ms=7)
 
 
+def _arrow(ax: Any, start: NDArray[np.float64], delta: NDArray[np.float64]) -> None:
+    """An arrow from ``start`` by ``delta`` (2-D, data units), inside the axes' limits."""
+    end = start + delta
+    ax.plot([start[0], end[0]], [start[1], end[1]], alpha=0.0)  # so that the limits take the arrow in
+    ax.annotate("", end, start, arrowprops={"arrowstyle": "->", "color": COLORS["com"], "lw": 1.2})
+
+
+def _draw_unused_candidates(top: Any, side: Any, candidates: Any, used: list) -> None:
+    """The candidate footholds that the run did not stand on, outlined (dashed) in both views."""
+    for k, contact in enumerate(candidates):
+        if not isinstance(contact, Contact):
+            raise ProblemError(f"candidates[{k}]", repr(contact)[:60], "must be a vhip.Contact (a foothold)")
+    unused = [c for c in candidates if not any(c is u for u in used)]
+    for n, contact in enumerate(unused):
+        verts = contact.world_vertices
+        closed = np.vstack([verts, verts[:1]])
+        label = "candidate foothold (not used)" if n == 0 else None
+        top.plot(closed[:, 0], closed[:, 1], color="tab:orange", lw=1.0, ls="--", label=label)
+        side.plot([verts[:, 0].min(), verts[:, 0].max()], [contact.position[2]] * 2, color="tab:orange", lw=2,
+                  ls="--")  # fmt: skip
+
+
 def touchdowns(result: SimulationResult) -> np.ndarray:
     """Times [s] at which the support changed (:attr:`SimulationResult.support_switch_times`)."""
     return result.support_switch_times
 
 
-def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], title: str | None = None) -> str:
-    """Save the figure of a stepping run (module docstring); returns the path."""
+VELOCITY_ARROW_TIME = 0.25
+"""The initial-velocity arrow of a stepping figure is the distance [m] covered in this time [s]."""
+
+
+def save_step_figure(
+    result: SimulationResult, path: str | os.PathLike[str], title: str | None = None, candidates: Any = ()
+) -> str:
+    """Save the figure of a stepping run (module docstring); returns the path.
+
+    ``candidates``: the footholds the controller could choose from (contacts), outlined where the run did
+    not use them. The start of the CoM and its initial velocity are marked, so that a run that failed at
+    its first cycle still shows the state and the footholds it was given.
+    """
     check_result(result)
     path = check_figure_path(path)
     from matplotlib.ticker import MaxNLocator
@@ -60,8 +94,15 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
     grid = fig.add_gridspec(3, 2, width_ratios=(1.2, 1.0))
     top = fig.add_subplot(grid[:2, 0])
     side = fig.add_subplot(grid[2, 0])
+    _draw_unused_candidates(top, side, candidates, result.contacts)
     _draw_feet_top(top, result.contacts)
     top.plot(result.com[:, 0], result.com[:, 1], color=COLORS["com"], lw=1.8, label="CoM ground track")
+    start, velocity = result.com[0], result.comd[0] * VELOCITY_ARROW_TIME
+    top.plot(*start[:2], "o", color=COLORS["com"], ms=6, label="CoM at the start")
+    _arrow(top, start[:2], velocity[:2])
+    top.plot(
+        [], [], color=COLORS["com"], lw=0.8, label=f"initial velocity ({VELOCITY_ARROW_TIME:g} s of travel)"
+    )
     supports = np.unique(result.contact_index)
     for n, k in enumerate(supports):
         sel = result.contact_index == k
@@ -79,6 +120,8 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
     top.set_title("Feet, CoM ground track and CoP on each support (top view)")
     top.legend(fontsize="x-small", loc="best")
     side.plot(result.com[:, 0], result.com[:, 2], color=COLORS["com"], lw=1.8, label="CoM")
+    side.plot(start[0], start[2], "o", color=COLORS["com"], ms=6)
+    _arrow(side, start[[0, 2]], velocity[[0, 2]])
     for k in np.unique(result.contact_index):
         sel = result.contact_index == k
         side.plot(result.cop[sel, 0], result.cop[sel, 2], ".", color=_support_color(int(k)), ms=4)
@@ -114,6 +157,9 @@ def save_step_figure(result: SimulationResult, path: str | os.PathLike[str], tit
             ax.axvline(td, color="0.5", ls=":", lw=1.0)
         ax.grid(alpha=0.3)
         ax.legend(fontsize="x-small", loc="upper right")
+        if len(t) == 0:
+            ax.text(0.5, 0.3, "no control cycle: the run failed at its first", transform=ax.transAxes,
+                    ha="center", va="center", color="0.3", bbox={"fc": "white", "ec": "0.8"})  # fmt: skip
     steps = len(touchdowns(result))
     if title is None:
         title = f"Stepping run: {steps} step(s), came to rest: {'yes' if result.came_to_rest else 'no'}"
