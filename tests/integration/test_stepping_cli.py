@@ -21,7 +21,13 @@ def test_step_run_and_outputs(tmp_path, capsys):
     assert code == 0, text
     assert "steps taken        1" in text and "came to rest       yes" in text and "plan time" in text
     assert "CoM height" in text and "above the support" in text
-    assert json.loads(out_json.read_text())["metrics"]["came_to_rest"] is True
+    saved = json.loads(out_json.read_text())
+    assert saved["metrics"]["came_to_rest"] is True
+    assert saved["settings"]["min_step_time"] == 0.2 and saved["settings"]["max_leg_length"] is None
+    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-leg-length", "0.89",
+                 "--friction", "0.6", "--json", str(out_json)]) == 0  # fmt: skip
+    settings = json.loads(out_json.read_text())["settings"]
+    assert settings["max_leg_length"] == 0.89 and settings["friction"] == 0.6 and settings["speed"] == 0.9
     assert plot.stat().st_size > 10_000 and fmap.stat().st_size > 10_000
 
 
@@ -51,6 +57,13 @@ def test_step_too_fast_exits_1(capsys):
         ["step", "--max-leg-length", "0.5"],  # shorter than the leg at rest, 0.8 m
         ["step", "--friction", "0"],
         ["step", "--cop-margin", "0.07"],  # more than the foot's inradius, 6 cm
+        ["step", "--cop-margin", "0.06"],  # the foot's inradius: nothing left of it
+        ["step", "--cop-margin", "2"],
+        ["step", "--map-window", "0", "1", "0", "1"],  # without --map
+        ["step", "--map", "map.png", "--map-window", "1", "0", "0", "1"],
+        ["step", "--map", "map.png", "--map-window", "-5", "5", "-5", "5"],  # 100 m^2
+        ["step", "--map", "map.png", "--map-window", "0", "1", "0", "nan"],
+        ["step", "--staircase", "regular", "--map-window", "0", "1", "0", "1"],
     ],
 )
 def test_bad_options_exit_2(argv, capsys):
@@ -62,12 +75,34 @@ def test_bad_options_exit_2(argv, capsys):
     assert err.count("\n") <= 3 and "error" in err
 
 
+def test_map_window_and_what_it_cuts(tmp_path, capsys):
+    """The default window cuts the capturable set ahead (no leg reach: it goes on); a window the set lies
+    inside says nothing of the kind, and its footholds are those of the window."""
+    fmap = tmp_path / "map.png"
+    assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--map", str(fmap)]) == 0
+    assert "reach the window's edge" in capsys.readouterr().out
+    argv = ["step", "--speed", "0.6", "--min-step-time", "0.3", "--max-leg-length", "0.85"]
+    assert main([*argv, "--map", str(fmap), "--map-window", "-0.3", "1.2", "-0.5", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "foothold map" in out and "reach the window's edge" not in out and fmap.stat().st_size > 10_000
+
+
+def test_cop_margin_up_to_the_feet_is_accepted(capsys):
+    """The margin is checked against the feet (6 cm half-width), not a fixed cap of the command."""
+    assert main(["step", "--speed", "0.6", "--cop-margin", "0.055"]) == 0
+    assert "CoP margin         55.00 mm" in capsys.readouterr().out
+
+
 def test_swing_refinements_reach_the_first_cycle_limit(capsys):
-    """B, d = 0.60, T = 0.2 s at its first-cycle limit 1.46 m/s: at rest with the 2N grid, not without it."""
+    """B, d = 0.60, T = 0.2 s at its first-cycle limit 1.46 m/s: at rest with the 2N grid, and without
+    it (the controller holds its last plan through the cycles where N has none); 1.47 m/s fails."""
     argv = ["step", "--distance", "0.6", "--min-step-time", "0.2", "--speed", "1.46"]
     assert main(argv) == 0
     assert "came to rest       yes" in capsys.readouterr().out
-    assert main([*argv, "--swing-refinements"]) == 1
+    assert main([*argv, "--swing-refinements"]) == 0
+    assert "came to rest       yes" in capsys.readouterr().out
+    argv[-1] = "1.47"
+    assert main(argv) == 1
     assert "came to rest       no" in capsys.readouterr().out
 
 

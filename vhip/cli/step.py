@@ -17,7 +17,7 @@ from ..model.constants import DEFAULT_GRAVITY
 from ..viz.style import FIGURE_FORMATS
 from ..viz.video import FORMATS as VIDEO_FORMATS
 from ..viz.video import MAX_FPS, check_output
-from ._common import add_push_argument, count, fmt, number, pushes_of, require_plot_extra
+from ._common import add_push_argument, count, fmt, number, pushes_of, require_plot_extra, run_settings
 
 DESCRIPTION = """\
 Push recovery with one step of the variable-height inverted pendulum (T-RO 2019 one-step model,
@@ -111,7 +111,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     ctl.add_argument(
         "--cop-margin",
-        type=number(0.0, 0.05),
+        type=number(0.0, 1.0),
         default=0.0,
         help="distance every CoP keeps to the edges of the foot in contact [m], in place, at takeoff and "
         "after landing (default: 0, the notes' model; a robot wants a few mm, e.g. 0.005)",
@@ -132,6 +132,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     out.add_argument("--plot", metavar="FILE.png", help="figure of the run (needs the plot extra)")
     out.add_argument(
         "--map", metavar="FILE.png", help="foothold map of the initial state (needs the plot extra)"
+    )
+    out.add_argument(
+        "--map-window",
+        nargs=4,
+        type=number(-100.0, 100.0),
+        metavar=("XMIN", "XMAX", "YMIN", "YMAX"),
+        help="footholds of --map, world x and y [m] (default: the stance +-0.8 m x +-0.6 m and 0.5 m "
+        "around the linear pendulum's capture point), 50 per metre",
     )
     out.add_argument(
         "--animate", metavar="FILE", help="render the run to .mp4 or .gif (needs the plot extra)"
@@ -168,9 +176,25 @@ def check_scene(args: argparse.Namespace) -> None:
         why = "not used with --study (it prints the notes' table, for their scenarios)"
     else:
         given += ["--map"] if args.map is not None else []
+        given += ["--map-window"] if args.map_window is not None else []
         why = "not used with --staircase (its contacts are fixed; a foothold map is of one scenario)"
     if given:
         raise ProblemError(", ".join(given), _values(args, given), why)
+
+
+def check_map_window(args: argparse.Namespace) -> None:
+    """Refuse a ``--map-window`` without ``--map``, empty, or too large (ProblemError naming it)."""
+    if args.map_window is None:
+        return
+    if args.map is None:
+        raise ProblemError("--map-window", args.map_window, "is the window of --map: give --map FILE.png too")
+    x_lo, x_hi, y_lo, y_hi = args.map_window
+    if not (x_lo < x_hi and y_lo < y_hi):
+        raise ProblemError("--map-window", args.map_window, "needs XMIN < XMAX and YMIN < YMAX")
+    if (x_hi - x_lo) * (y_hi - y_lo) > MAX_MAP_AREA:
+        raise ProblemError(
+            "--map-window", args.map_window, f"covers more than {MAX_MAP_AREA:g} m^2 (50 footholds per metre)"
+        )
 
 
 def _values(args: argparse.Namespace, options: list[str]) -> Any:
@@ -180,6 +204,9 @@ def _values(args: argparse.Namespace, options: list[str]) -> Any:
 
 
 _OUTPUTS = ("json", "plot", "map", "animate")
+
+MAX_MAP_AREA = 16.0
+"""Largest ``--map-window`` [m^2] (40,000 footholds at 50 per metre)."""
 
 
 def check_outputs(args: argparse.Namespace) -> None:
@@ -239,6 +266,7 @@ def run(args: argparse.Namespace) -> int:
 
     check_outputs(args)
     check_scene(args)
+    check_map_window(args)
     if args.study:
         print(study.format_table(study.table(show=True)))
         return 0
@@ -322,38 +350,13 @@ def run(args: argparse.Namespace) -> int:
         )
     print("\n".join(lines))
     if args.json:
-        print(f"  saved              {result.save_json(args.json)}")
+        print(f"  saved              {result.save_json(args.json, run_settings(args))}")
     if args.plot:
         from ..viz.step_plots import save_step_figure
 
-        print(f"  figure             {save_step_figure(result, args.plot)}")
+        print(f"  figure             {save_step_figure(result, args.plot, candidates=candidates)}")
     if args.map and not walk:
-        from ..model.pendulum import lip_capture_point
-        from ..stepping.maps import FootholdGrid, foothold_map
-        from ..viz.step_plots import save_foothold_map
-
-        # the stance +-0.8 m x +-0.6 m, and 0.5 m around the (linear pendulum's) capture point, near which
-        # the capturable footholds begin (without a swing-time limit they extend without end: no leg reach)
-        x0, y0 = stance.position[:2]
-        xi = lip_capture_point(com[:2], comd[:2], com[2] - stance.position[2], G)
-        x_lo, x_hi = min(x0 - 0.8, xi[0] - 0.5), max(x0 + 0.8, xi[0] + 0.5)
-        y_lo, y_hi = min(y0 - 0.6, xi[1] - 0.5), max(y0 + 0.6, xi[1] + 0.5)
-        grid = FootholdGrid(
-            x=np.linspace(x_lo, x_hi, max(81, round(50 * (x_hi - x_lo)) + 1)),
-            y=np.linspace(y_lo, y_hi, max(61, round(50 * (y_hi - y_lo)) + 1)),
-            z=args.rise,
-        )
-        fmap = foothold_map(
-            stance, grid, com, comd, min_step_time=args.min_step_time, nb_steps=args.nb_steps,
-            cop_margin=args.cop_margin, max_height=args.max_height, min_height=args.min_height,
-            max_leg_length=args.max_leg_length, friction=args.friction, **limits,
-        )  # fmt: skip
-        saved = save_foothold_map(fmap, stance, args.map, candidates=candidates, com=com, capture_point=xi)
-        within = ""
-        if fmap.within_limits is not None:
-            kept, total = int(fmap.within_limits.sum()), int(fmap.capturable.sum())
-            within = f"; {kept} of {total} capturable within the limits, {fmap.limits_elapsed:.2f} s of plans"
-        print(f"  foothold map       {saved} ({fmap.rate:.0f} footholds/s{within})")
+        print(f"  foothold map       {_save_map(args, stance, candidates, com, comd, limits)}")
     if args.animate and len(result.t) == 0:
         print("  animation          not made: the run has no control cycle (it failed at the first)")
     elif args.animate:
@@ -361,6 +364,53 @@ def run(args: argparse.Namespace) -> int:
 
         print(f"  animation          {animate_step_run(result, args.animate, fps=args.fps)}")
     return 0 if result.came_to_rest else 1
+
+
+def _map_window(args: argparse.Namespace, stance: Any, xi: Any) -> tuple[float, float, float, float]:
+    """``--map-window``, or the stance +-0.8 m x +-0.6 m and 0.5 m around the (linear pendulum's) capture
+    point, near which the capturable footholds begin."""
+    if args.map_window is not None:  # checked before the run (check_map_window)
+        x_lo, x_hi, y_lo, y_hi = args.map_window
+        return x_lo, x_hi, y_lo, y_hi
+    x0, y0 = stance.position[:2]
+    return (
+        min(x0 - 0.8, xi[0] - 0.5),
+        max(x0 + 0.8, xi[0] + 0.5),
+        min(y0 - 0.6, xi[1] - 0.5),
+        max(y0 + 0.6, xi[1] + 0.5),
+    )
+
+
+def _save_map(
+    args: argparse.Namespace, stance: Any, candidates: Any, com: Any, comd: Any, limits: Any
+) -> str:
+    """Compute and save ``--map``; returns what to print (the path, the rate, and what the window cuts)."""
+    from ..model.pendulum import lip_capture_point
+    from ..stepping.maps import FootholdGrid, foothold_map
+    from ..viz.step_plots import save_foothold_map
+
+    xi = lip_capture_point(com[:2], comd[:2], com[2] - stance.position[2], G)
+    x_lo, x_hi, y_lo, y_hi = _map_window(args, stance, xi)
+    grid = FootholdGrid(
+        x=np.linspace(x_lo, x_hi, max(81, round(50 * (x_hi - x_lo)) + 1)),
+        y=np.linspace(y_lo, y_hi, max(61, round(50 * (y_hi - y_lo)) + 1)),
+        z=args.rise,
+    )
+    fmap = foothold_map(
+        stance, grid, com, comd, min_step_time=args.min_step_time, nb_steps=args.nb_steps,
+        cop_margin=args.cop_margin, max_height=args.max_height, min_height=args.min_height,
+        max_leg_length=args.max_leg_length, friction=args.friction, **limits,
+    )  # fmt: skip
+    saved = save_foothold_map(fmap, stance, args.map, candidates=candidates, com=com, capture_point=xi)
+    notes = f"{fmap.rate:.0f} footholds/s"
+    if fmap.within_limits is not None:
+        kept, total = int(fmap.within_limits.sum()), int(fmap.capturable.sum())
+        notes += f"; {kept} of {total} capturable within the limits, {fmap.limits_elapsed:.2f} s of plans"
+    shown = fmap.capturable if fmap.within_limits is None else fmap.within_limits
+    if shown[0].any() or shown[-1].any() or shown[:, 0].any() or shown[:, -1].any():
+        which = "capturable footholds" if fmap.within_limits is None else "footholds within the limits"
+        notes += f"; the {which} reach the window's edge and may go on beyond it (--map-window)"
+    return f"{saved} ({notes})"
 
 
 def _limits_asked(args: argparse.Namespace) -> str:
