@@ -121,7 +121,8 @@ def test_step_figure_of_a_run_that_failed_at_its_first_cycle(tmp_path, monkeypat
     top, side, *series = saved[0].axes
     labels = top.get_legend_handles_labels()[1]
     assert "candidate foothold (not used)" in labels and "CoM at the start" in labels
-    assert sum(line.get_linestyle() == "--" for line in top.lines) == len(offered)
+    for view in (top, side):  # outlined in the top view, drawn as dashed soles in the side view
+        assert sum(line.get_linestyle() == "--" for line in view.lines) == len(offered)
     assert top.get_xlim()[1] >= 0.75  # the velocity arrow (0.25 s at 3 m/s) is inside the view
     assert all("no control cycle" in " ".join(t.get_text() for t in ax.texts) for ax in series)
     with pytest.raises(vhip.ProblemError) as info:
