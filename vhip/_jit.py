@@ -60,6 +60,8 @@ KERNEL_GROUPS: dict[str, tuple[str, ...]] = {
         "vhip.stepping.timing",
         "vhip.stepping.bound",
         "vhip.stepping.verdict",
+        "vhip.solvers.dense_qp",
+        "vhip.stepping.late_cost",
         "vhip.stepping.plan_kernel",
         "vhip.stepping.heights",
     ),

@@ -91,3 +91,31 @@ def test_stairs_plan_cost_is_optimal_at_its_switch_ratio():
     assert plan.found and ref.found
     assert ref.value <= plan.cost * (1 + 1e-6)
     assert plan.solution.cost == pytest.approx(plan.cost)
+
+
+def lateral(x, y):
+    return vhip.Contact([x, y, 0.0], half_sizes=(0.12, 0.06))
+
+
+BINDING = [
+    ("B d=0.45, 0.85 m/s", foot(0.0), foot(0.45), [0, 0, 0.8], [0.85, 0, 0], 0.3),
+    ("B d=0.30, 0.75 m/s", foot(0.0), foot(0.30), [0, 0, 0.8], [0.75, 0, 0], 0.2),
+    ("diagonal, 0.8 m/s", foot(0.0), lateral(0.40, 0.15), [0, 0, 0.8], [0.8, 0.2, 0], 0.3),
+]
+
+
+@pytest.mark.parametrize(
+    ("label", "stance", "target", "com", "comd", "step_time"), BINDING, ids=[c[0] for c in BINDING]
+)
+def test_binding_plan_is_the_cheapest_that_lands_late_enough(label, stance, target, com, comd, step_time):
+    """A binding swing-time limit: plan_step's profile (the SQP of vhip.stepping.late_cost) has the cost
+    of IPOPT's minimum subject to the swing time, to 1e-6 relative, and lands at it. The blend towards
+    the latest-step profile that it replaces cost 85.9, 123.6 and 232.8 on these three, against 17.1,
+    26.4 and 43.5 now."""
+    plan = plan_step(stance, [target], com, comd, min_step_time=step_time, **KW)
+    ref = solve_reference(
+        stance, target, com, comd, objective="cost", min_step_time=step_time, starts=3, **KW
+    )
+    assert plan.found and plan.status.value == "feasible" and ref.found
+    assert plan.cost == pytest.approx(ref.value, rel=1e-6)
+    assert step_time <= plan.step_time <= step_time + 1e-8

@@ -60,7 +60,7 @@ def test_max_height_refuses_a_plan_above_it_and_names_the_height():
     assert f"above max_height {high - 1e-3:g} m" in refused.message and f"{high:.3f} m" in refused.message
     stance, landing, com, comd, step_time = CASES[0]  # this one dips below the rest height
     low = plan_step(stance, [landing], com, comd, min_step_time=step_time, **KW).height_range(com, comd)[0]
-    assert low < 0.75
+    assert low < KW["target_height"] - 0.04  # (0.753 m: a bound above it matters)
     below = plan_step(stance, [landing], com, comd, min_step_time=step_time, min_height=low + 1e-3, **KW)
     assert below.status is StepStatus.HEIGHT_LIMIT and "below min_height" in below.message
 

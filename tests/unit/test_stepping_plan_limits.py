@@ -119,16 +119,17 @@ def test_step_stabilizer_keeps_the_legs_within_max_leg_length_or_says_why():
 
 
 @pytest.mark.parametrize("limit", [{"max_leg_length": 0.87}, {"max_leg_length": 0.89}, {"max_height": 0.86}])
-def test_step_stabilizer_holds_its_plan_where_a_replan_breaks_a_limit(limit):
-    """0.9 m/s, 0.3 s swing, a limit just above the first plan's: a later cycle's replans (a new grid in
-    s) break the limit where the plan the CoM follows does not. The controller holds that plan through
-    those cycles, lands, comes to rest and keeps the limit as executed; without ``hold`` it commits to
-    the step and gives it up a few cycles later."""
+@pytest.mark.parametrize("hold", [True, False])
+def test_step_stabilizer_finishes_a_step_near_a_limit(limit, hold):
+    """0.9 m/s, 0.3 s swing, a limit just above the first plan's. Where the latest-step profile breaks it
+    the controller follows plan_step's (the cheapest that lands late enough), which keeps it cycle after
+    cycle: it lands and comes to rest within the limit as executed, with or without ``hold`` (before
+    the cheapest profile, it committed to the step and gave it up a few cycles later)."""
     stance, target = foot(0.0), foot(0.45)
     com, comd = np.array([0.0, 0.0, 0.8]), np.array([0.9, 0.0, 0.0])
-    controller = StepStabilizer(stance, [target], min_step_time=0.3, **limit, **KW)
+    controller = StepStabilizer(stance, [target], min_step_time=0.3, hold=hold, **limit, **KW)
     result = simulate(controller, com, comd, duration=4.0, dt=0.03, stop_at_rest=True)
-    assert result.came_to_rest and controller.steps == 1 and controller.held_cycles > 0
+    assert result.came_to_rest and controller.steps == 1
     touchdown = result.support_switch_times[0]
     before = np.linspace(0.0, touchdown, 601)
     after = np.linspace(touchdown, result.final_time, 2001)
@@ -140,10 +141,6 @@ def test_step_stabilizer_holds_its_plan_where_a_replan_breaks_a_limit(limit):
         assert np.linalg.norm(landed - target.position, axis=1).max() <= bound
     else:
         assert max(coms[:, 2].max(), landed[:, 2].max()) <= limit["max_height"]
-    strict = StepStabilizer(stance, [target], min_step_time=0.3, hold=False, **limit, **KW)
-    gave_up = simulate(strict, com, comd, duration=4.0, dt=0.03, stop_at_rest=True)
-    assert not gave_up.came_to_rest and strict.steps == 0 and strict.held_cycles == 0
-    assert gave_up.final_time > 0.0 and "no step" in gave_up.failure  # committed, then refused
 
 
 def test_swing_applies_the_plans_mean_stiffness_over_the_cycle():

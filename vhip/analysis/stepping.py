@@ -317,7 +317,8 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
     Verdicts without a swing-time limit are timed per state inside one batched call of 1000 states (no
     Python overhead); with one (T = 0.3 s), each of 100 states of forward speed 0.3-1.9 m/s on its own
     (:func:`swing_verdict_times`): median, 90th percentile and largest over the states;
-    ``plan_*_kernel`` is one compiled plan, ``plan_step`` the public call (validation included).
+    ``plan_*_kernel`` is one compiled plan (with a binding swing-time limit the controller's latest-step
+    profile, or ``plan_step``'s cheapest one), ``plan_step`` the public call (validation included).
     Maps with a swing-time limit run over numba's threads (``threads``) and on one thread
     (medians of 3 maps).
     """
@@ -359,17 +360,18 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
             out[f"verdict swing 0.3 s, {label}, {stat} [us]"] = float(value)
     data = setup(0.8, LIMITS["lambda_min"], LIMITS["lambda_max"], 0.0, 10, G)
     buffer = np.empty(21)
-    for label, foothold, T, speed in (
-        ("plan flat kernel", target, 0.0, 1.2),
-        ("plan stairs kernel", stair, 0.0, 1.0),
-        ("plan swing 0.3 s not binding kernel", target, 0.3, 0.6),
-        ("plan swing 0.3 s binding kernel", target, 0.3, 0.9),
+    for label, foothold, T, speed, latest in (
+        ("plan flat kernel", target, 0.0, 1.2, True),
+        ("plan stairs kernel", stair, 0.0, 1.0, True),
+        ("plan swing 0.3 s not binding kernel", target, 0.3, 0.6, True),
+        ("plan swing 0.3 s binding kernel", target, 0.3, 0.9, True),
+        ("plan swing 0.3 s binding, cheapest profile (plan_step's) kernel", target, 0.3, 0.9, False),
     ):
         pairs = landing_pairs(stance, [foothold])
         v = np.array([speed, 0.0, 0.0])
         out[f"{label} [us]"] = (
             timed(
-                lambda pairs=pairs, v=v, T=T: plan_pair(
+                lambda pairs=pairs, v=v, T=T, latest=latest: plan_pair(
                     com,
                     v,
                     verts,
@@ -379,7 +381,7 @@ def benchmark(repeat: int = 200) -> dict[str, float]:
                     data.limits.grid,
                     T,
                     200,
-                    True,
+                    latest,
                     0.0,
                     buffer,
                 ),

@@ -13,8 +13,11 @@ and the takeoff CoP. The foothold is then chosen by ``criterion``:
 
 A swing-time limit that binds (the cost-optimal profile would step too
 early) is met exactly by another profile when one exists (status
-``feasible``: its cost is an upper bound of the optimum); otherwise the plan
-says so (``swing_time_too_long``). No exception is raised when no foothold
+``feasible``): on flat ground the cheapest one that steps at :math:`T` a
+local SQP finds (:mod:`vhip.stepping.late_cost`; on the tests' problems the
+optimum of a multi-start IPOPT, to 1e-6 relative), else a blend towards the
+latest-step profile (its cost an upper bound of the optimum); otherwise the
+plan says so (``swing_time_too_long``). No exception is raised when no foothold
 works: the plan has ``found=False`` and a status saying why.
 
 CoM height limits (``max_height`` / ``min_height``, as

@@ -19,12 +19,14 @@ r"""Compiled one-step plan for one (stance, landing) pair: cost-optimal profile,
    latest-step profile (:func:`vhip.stepping.timing.latest_step`) steps at
    :math:`t_{\max} \geq T` or no plan exists (:data:`SWING_TIME_TOO_LONG`, decided in
    microseconds when :func:`vhip.stepping.bound.rejects` proves it, which then gives the bound as ``latest``);
-   the controller follows that profile (the most time margin); :func:`vhip.stepping.plan.plan_step`
-   takes, between the two profiles, the first blend (stiffnesses mixed linearly,
+   the controller follows that profile (the most time margin). :func:`vhip.stepping.plan.plan_step`
+   wants the cheapest profile that steps at or after :math:`T`: on flat ground the SQP of
+   :mod:`vhip.stepping.late_cost` from the cost-optimal profile (a local optimum; on the
+   tests' problems IPOPT's, to 1e-6 relative), without the latest-step search; where it
+   does not converge, the first blend between the two profiles (stiffnesses mixed linearly,
    then :math:`h = 0` restored along the polytope's extreme points at its
-   :math:`\omega_i`) whose latest step reaches :math:`T` is the plan
-   (bisection). Its cost is an upper bound of the optimum (see docs/notes/stepping.md
-   for the measured gap to IPOPT).
+   :math:`\omega_i`) whose latest step reaches :math:`T` (bisection), which the SQP then
+   starts from. On a stair, that blend (its cost is an upper bound of the optimum).
 4. **Takeoff CoP** :math:`\mathbf{r}_i = \mathbf{r}_f + (\boldsymbol{\xi} -
    \mathbf{r}_f) / (1 - \alpha)`, lifted onto the stance plane.
 """
@@ -44,6 +46,7 @@ from ..problem.status import Code
 from ..solvers.dedicated.kernel import check_rows, optimize_rows, workspace
 from .bound import rejects
 from .core import alpha_rows, beta_range, prepare_rows, state_of
+from .late_cost import cheapest_late_profile
 from .model import MAX_VERTICES
 from .timing import latest_step, latest_step_from, root_between, switch_range, switch_time
 from .verdict import FLAT_TOLERANCE, SWING_TIME_TOO_LONG, alpha_search, hull_omega_range
@@ -171,6 +174,56 @@ def _blend_time(tau, phi_a, phi_b, st, rows, nv, lim, grid, lo, hi, work):
         return -1.0, 0.0
     t, _ = switch_time(work[2], s, b_lo)
     return t, b_lo
+
+
+@jit
+def _late_blend(
+    phi, cost, flat, rows, nv, st, lim, grid, lo, hi, w_lo, w_hi, cap, min_step_time, latest_when_binding,
+    warm_omega, final,
+):  # fmt: skip
+    """The latest-step profile (the controller's), or the first blend from ``phi`` towards it that steps at
+    or after T (into ``final``): ``(found, beta, latest)``, ``latest`` the latest step when not found."""
+    n = grid.shape[1] - 1
+    best = np.empty(n + 1)
+    range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
+    t_max = -1.0
+    beta_max = 0.0
+    if warm_omega > 0.0:  # the previous cycle's latest step, refined: usually enough
+        t_max, _, beta_max = latest_step_from(rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best)
+    if t_max < min_step_time:
+        rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
+        if rejected:
+            return False, 0.0, bound
+        t_max, _, beta_max = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best, math.inf)
+    if t_max < min_step_time:
+        return False, 0.0, t_max
+    work = np.empty((5, n + 1))
+    start = np.empty(n + 1)
+    for i in range(n + 1):
+        start[i] = phi[i]
+    t_hi_blend, b_hi_blend = _blend_time(1.0, start, best, st, rows, nv, lim, grid, lo, hi, work)
+    tau_lo, tau_hi = 0.0, 1.0
+    if t_hi_blend >= min_step_time and not latest_when_binding and (flat or cost < math.inf):
+        for i in range(n + 1):
+            final[i] = work[2, i]
+        beta = b_hi_blend
+        for _ in range(BISECTIONS):
+            mid = 0.5 * (tau_lo + tau_hi)
+            t_mid, b_mid = _blend_time(mid, start, best, st, rows, nv, lim, grid, lo, hi, work)
+            if t_mid >= min_step_time:
+                tau_hi = mid
+                beta = b_mid
+                for i in range(n + 1):
+                    final[i] = work[2, i]
+            else:
+                tau_lo = mid
+    else:
+        for i in range(n + 1):
+            final[i] = best[i]
+        # the search's beta (the lowest the stance rows allow, or higher on a step where h needs it)
+        b_lo_t, b_hi_t = beta_range(rows, nv, st[0], st[1], st[2], st[3], math.sqrt(best[n]))
+        beta = min(max(beta_max, b_lo_t), b_hi_t)
+    return True, beta, t_max
 
 
 @jit
@@ -359,49 +412,38 @@ def plan_pair(
                     hi_b = mid
             beta = lo_b
     else:
-        # swing-time limit binding: latest-step profile, then the first blend that reaches T
-        best = np.empty(n + 1)
-        range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
-        t_max = -1.0
-        beta_max = 0.0
-        if warm_omega > 0.0:  # the previous cycle's latest step, refined: usually enough
-            t_max, _, beta_max = latest_step_from(
-                rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best
-            )
-        if t_max < min_step_time:
+        # swing-time limit binding: plan_step's cheapest profile late enough (SQP, flat ground), else the
+        # latest-step profile, then the first blend towards it that reaches T
+        final = np.empty(n + 1)
+        sqp_ok = False
+        if flat and not latest_when_binding:
+            range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
             rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
             if rejected:
                 return _fail(SWING_TIME_TOO_LONG, bound)
-            t_max, _, beta_max = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best, math.inf)
-        if t_max < min_step_time:
-            return _fail(SWING_TIME_TOO_LONG, t_max)
-        work = np.empty((5, n + 1))
-        start = np.empty(n + 1)
-        for i in range(n + 1):
-            start[i] = phi[i]
-        t_hi_blend, b_hi_blend = _blend_time(1.0, start, best, st, rows, nv, lim, grid, lo, hi, work)
-        tau_lo, tau_hi = 0.0, 1.0
-        final = np.empty(n + 1)
-        if t_hi_blend >= min_step_time and not latest_when_binding and (flat or cost < math.inf):
-            for i in range(n + 1):
-                final[i] = work[2, i]
-            beta = b_hi_blend
-            for _ in range(BISECTIONS):
-                mid = 0.5 * (tau_lo + tau_hi)
-                t_mid, b_mid = _blend_time(mid, start, best, st, rows, nv, lim, grid, lo, hi, work)
-                if t_mid >= min_step_time:
-                    tau_hi = mid
-                    beta = b_mid
+            sqp_ok, beta, sqp_iters = cheapest_late_profile(
+                phi, lo.copy(), hi.copy(), s, delta, zbar / g, zbar_d / g, rows, nv, st, lim, grid,
+                min_step_time, final,
+            )  # fmt: skip
+            iters += sqp_iters
+        if not sqp_ok:
+            found, beta, latest = _late_blend(
+                phi, cost, flat, rows, nv, st, lim, grid, lo, hi, w_lo, w_hi, cap,
+                min_step_time, latest_when_binding, warm_omega, final,
+            )  # fmt: skip
+            if not found:
+                return _fail(SWING_TIME_TOO_LONG, latest)
+            if flat and not latest_when_binding:  # the SQP again, from the blend (it steps late enough)
+                polished = np.empty(n + 1)
+                ok2, beta2, sqp_iters = cheapest_late_profile(
+                    final, lo.copy(), hi.copy(), s, delta, zbar / g, zbar_d / g, rows, nv, st, lim, grid,
+                    min_step_time, polished,
+                )  # fmt: skip
+                iters += sqp_iters
+                if ok2 and stiffness_variation_cost(polished, delta) < stiffness_variation_cost(final, delta):
+                    beta = beta2
                     for i in range(n + 1):
-                        final[i] = work[2, i]
-                else:
-                    tau_lo = mid
-        else:
-            for i in range(n + 1):
-                final[i] = best[i]
-            # the search's beta (the lowest the stance rows allow, or higher on a step where h needs it)
-            b_lo_t, b_hi_t = beta_range(rows, nv, cx, cy, vx, vy, math.sqrt(best[n]))
-            beta = min(max(beta_max, b_lo_t), b_hi_t)
+                        final[i] = polished[i]
         for i in range(n + 1):
             phi[i] = final[i]
         for j in range(n):

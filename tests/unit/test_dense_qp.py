@@ -1,0 +1,72 @@
+"""The small dense QP solvers of the SQP (vhip.solvers.dense_qp): optimality against the KKT conditions
+and SciPy's SLSQP on random problems, and what they say of infeasible ones."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.optimize import minimize
+
+from vhip.solvers.dense_qp import cholesky_solve, dual_qp, primal_qp, spd_inverse
+
+
+def _problem(rng):
+    n = int(rng.integers(2, 9))
+    m = int(rng.integers(1, 12))
+    a = rng.normal(size=(n, n))
+    B = a @ a.T + 0.1 * np.eye(n)
+    g = rng.normal(size=n)
+    C = rng.normal(size=(m, n))
+    meq = int(rng.integers(0, min(2, m) + 1))
+    x0 = rng.normal(size=n)
+    b = C @ x0 - np.concatenate([np.zeros(meq), rng.uniform(0.0, 1.0, m - meq)])  # x0 is feasible
+    return B, g, C, b, meq, x0
+
+
+def _check_kkt(B, g, C, b, meq, x, mu):
+    r = C @ x - b
+    assert np.all(np.abs(r[:meq]) <= 1e-8) and np.all(r[meq:] >= -1e-8)  # feasible
+    assert np.allclose(B @ x + g, C.T @ mu, atol=1e-7)  # stationary
+    assert np.all(mu[meq:] >= -1e-8) and np.all(np.abs(mu[meq:] * r[meq:]) <= 1e-7)  # complementary
+
+
+def _slsqp(B, g, C, b, meq, x0):
+    cons = [
+        {"type": "eq" if j < meq else "ineq", "fun": lambda y, j=j: C[j] @ y - b[j]} for j in range(len(b))
+    ]
+    return minimize(lambda y: 0.5 * y @ B @ y + g @ y, x0, jac=lambda y: B @ y + g, constraints=cons,
+                    method="SLSQP", options={"ftol": 1e-14, "maxiter": 500})  # fmt: skip
+
+
+@pytest.mark.parametrize("method", ["dual", "primal"])
+def test_random_problems_meet_the_kkt_conditions_and_match_slsqp(method):
+    rng = np.random.default_rng(3)
+    for _ in range(150):
+        B, g, C, b, meq, x0 = _problem(rng)
+        x = np.zeros(len(g)) if method == "dual" else x0.copy()
+        mu = np.empty(len(b))
+        solve = dual_qp if method == "dual" else primal_qp
+        assert solve(B, g, C, b, meq, x, mu)
+        _check_kkt(B, g, C, b, meq, x, mu)
+        ref = _slsqp(B, g, C, b, meq, x0)
+        assert 0.5 * x @ B @ x + g @ x <= ref.fun + 1e-7 * (1.0 + abs(ref.fun))
+
+
+def test_infeasible_problem_is_refused():
+    B, g = np.eye(2), np.zeros(2)
+    C = np.array([[1.0, 0.0], [-1.0, 0.0]])  # x0 >= 1 and x0 <= -1
+    b = np.array([1.0, 1.0])
+    x, mu = np.zeros(2), np.empty(2)
+    assert not dual_qp(B, g, C, b, 0, x, mu)
+
+
+def test_cholesky_helpers():
+    rng = np.random.default_rng(0)
+    a = rng.normal(size=(5, 5))
+    M = a @ a.T + np.eye(5)
+    out = np.empty(5)
+    v = rng.normal(size=5)
+    assert cholesky_solve(M, 5, v, out) and np.allclose(M @ out, v)
+    inv = np.empty((5, 5))
+    assert spd_inverse(M, inv) and np.allclose(inv @ M, np.eye(5))
+    assert not spd_inverse(-M, inv)  # not positive definite

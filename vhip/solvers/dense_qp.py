@@ -1,0 +1,264 @@
+r"""Small dense convex quadratic programs, compiled: two active-set methods.
+
+Both solve :math:`\min_x \frac12 x^T B x + g^T x` subject to :math:`C_j x = b_j` for the first
+``meq`` rows and :math:`C_j x \geq b_j` for the others, with :math:`B` positive definite, and
+return the multipliers :math:`\mu` of :math:`B x + g = C^T \mu`:
+
+* :func:`dual_qp` (Goldfarb and Idnani's dual method) starts from the unconstrained minimum and
+  needs no feasible point; it can fail on degenerate problems;
+* :func:`primal_qp` starts from a feasible point and keeps feasibility.
+
+They are meant for a few tens of variables and constraints (the SQP of
+:mod:`vhip.stepping.late_cost`): the projections come from :math:`B^{-1} C^T` and
+:math:`C B^{-1} C^T`, computed once, and a small Cholesky solve per iteration.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import jit
+
+
+@jit
+def cholesky_solve(M, q, v, out) -> bool:
+    """Solve ``M[:q, :q] out = v`` for a positive definite ``M`` (Cholesky in place on a copy); False when
+    it is not positive definite (dependent constraints)."""
+    L = np.zeros((q, q))
+    for i in range(q):
+        for k in range(i + 1):
+            acc = M[i, k]
+            for j in range(k):
+                acc -= L[i, j] * L[k, j]
+            if i == k:
+                if not acc > 1e-14 * max(1.0, abs(M[i, i])):
+                    return False
+                L[i, i] = math.sqrt(acc)
+            else:
+                L[i, k] = acc / L[k, k]
+    for i in range(q):
+        acc = v[i]
+        for j in range(i):
+            acc -= L[i, j] * out[j]
+        out[i] = acc / L[i, i]
+    for i in range(q - 1, -1, -1):
+        acc = out[i]
+        for j in range(i + 1, q):
+            acc -= L[j, i] * out[j]
+        out[i] = acc / L[i, i]
+    return True
+
+
+@jit
+def spd_inverse(B, out) -> bool:
+    """Inverse of a symmetric positive definite matrix by Cholesky; False when it is not one."""
+    n = B.shape[0]
+    col = np.zeros(n)
+    e = np.zeros(n)
+    for j in range(n):
+        e[:] = 0.0
+        e[j] = 1.0
+        if not cholesky_solve(B, n, e, col):
+            return False
+        out[:, j] = col
+    return True
+
+
+@jit
+def dual_qp(B, g, C, b, meq, x, mult) -> bool:
+    r"""Goldfarb and Idnani's dual active-set method: :math:`\min \frac12 x^T B x + g^T x` subject to
+    :math:`C_j x = b_j` for the first ``meq`` rows and :math:`C_j x \geq b_j` for the others.
+
+    ``B`` must be positive definite. It starts from the unconstrained minimum and adds the most
+    violated constraint in turn, dropping active inequalities whose multiplier would turn negative.
+    The projections come from :math:`W = B^{-1} C^T` and :math:`G = C B^{-1} C^T`, computed once,
+    and a small Cholesky solve per step (the problems here have a few tens of constraints).
+    Returns False for an infeasible or degenerate problem; the solution into ``x`` and the rows'
+    multipliers (:math:`B x + g = C^T \mu`) into ``mult``.
+    """
+    n = g.shape[0]
+    m = b.shape[0]
+    Binv = np.empty((n, n))
+    if not spd_inverse(B, Binv):
+        return False
+    W = Binv @ C.T  # (n, m)
+    G = C @ W  # (m, m)
+    for i in range(n):
+        x[i] = 0.0
+        for k in range(n):
+            x[i] -= Binv[i, k] * g[k]
+    for j in range(m):
+        mult[j] = 0.0
+    active = np.empty(m, np.int64)
+    is_active = np.zeros(m, np.bool_)
+    sign = np.ones(m)  # an equality met from above is added as -C_j x >= -b_j
+    u = np.zeros(m + 1)
+    M = np.empty((m, m))
+    v = np.empty(m)
+    r = np.empty(m)
+    z = np.empty(n)
+    scale = 1.0
+    for j in range(m):
+        scale = max(scale, abs(b[j]))
+    tol = 1e-12 * scale
+    q = 0
+    for _ in range(3 * m + 10):
+        p = -1
+        worst = tol
+        for j in range(m):
+            if is_active[j]:
+                continue
+            sj = np.dot(C[j], x) - b[j]
+            viol = abs(sj) if j < meq else -sj
+            if viol > worst:
+                worst, p = viol, j
+        if p < 0:
+            for a in range(q):
+                mult[active[a]] = sign[active[a]] * u[a]
+            return True
+        sign[p] = -1.0 if (p < meq and np.dot(C[p], x) - b[p] > 0.0) else 1.0
+        sp = sign[p]
+        u[q] = 0.0
+        for _ in range(m + 2):  # steps until p is added
+            for a in range(q):
+                ja = active[a]
+                v[a] = sign[ja] * sp * G[ja, p]
+                for c in range(q):
+                    M[a, c] = sign[ja] * sign[active[c]] * G[ja, active[c]]
+            if q > 0 and not cholesky_solve(M, q, v, r):
+                return False
+            for i in range(n):
+                acc = sp * W[i, p]
+                for a in range(q):
+                    acc -= sign[active[a]] * W[i, active[a]] * r[a]
+                z[i] = acc
+            t1 = math.inf
+            k = -1
+            for a in range(q):
+                if active[a] >= meq and r[a] > 1e-15 and u[a] / r[a] < t1:
+                    t1, k = u[a] / r[a], a
+            zn = sp * np.dot(z, C[p])
+            slack = sp * (b[p] - np.dot(C[p], x))
+            t2 = slack / zn if zn > 1e-14 * max(1.0, G[p, p]) else math.inf
+            step = min(t1, t2)
+            if step == math.inf:
+                return False  # the constraints cannot all hold
+            if t2 < math.inf:
+                for i in range(n):
+                    x[i] += step * z[i]
+            for a in range(q):
+                u[a] -= step * r[a]
+            u[q] += step
+            if step == t2:
+                active[q] = p
+                is_active[p] = True
+                q += 1
+                break
+            is_active[active[k]] = False
+            for a in range(k, q - 1):
+                active[a] = active[a + 1]
+                u[a] = u[a + 1]
+            u[q - 1] = u[q]
+            q -= 1
+    return False
+
+
+@jit
+def primal_qp(B, g, C, b, meq, x, mult) -> bool:
+    r"""Primal active-set method: :math:`\min \frac12 x^T B x + g^T x` subject to :math:`C_j x = b_j`
+    for the first ``meq`` rows and :math:`C_j x \geq b_j` for the others, from the feasible ``x``.
+
+    ``B`` must be positive definite. Each iteration minimises over the working set's subspace
+    (:math:`W = B^{-1} C^T` and :math:`G = C B^{-1} C^T` computed once, a small Cholesky solve
+    per iteration), steps to the first blocking constraint and adds it, or drops the working
+    inequality with the most negative multiplier. Returns False when it does not settle (or
+    ``B`` is not positive definite); the solution into ``x`` and the rows' multipliers
+    (:math:`B x + g = C^T \mu`) into ``mult``.
+    """
+    n = g.shape[0]
+    m = b.shape[0]
+    Binv = np.empty((n, n))
+    if not spd_inverse(B, Binv):
+        return False
+    W = Binv @ C.T  # (n, m)
+    G = C @ W  # (m, m)
+    work = np.zeros(m, np.int64)
+    in_work = np.zeros(m, np.bool_)
+    q = 0
+    for j in range(meq):
+        work[q] = j
+        in_work[j] = True
+        q += 1
+    M = np.empty((m, m))
+    v = np.empty(m)
+    lam = np.empty(m)
+    grad = np.empty(n)
+    p = np.empty(n)
+    at_minimum = False
+    for _ in range(4 * m + 20):
+        # the minimiser over the working subspace: x + p with p = -B^-1 (grad - C_W' lam)
+        for i in range(n):
+            acc = g[i]
+            for k in range(n):
+                acc += B[i, k] * x[k]
+            grad[i] = acc
+        for a in range(q):
+            ja = work[a]
+            acc = 0.0
+            for i in range(n):
+                acc += W[i, ja] * grad[i]
+            v[a] = acc
+            for c in range(q):
+                M[a, c] = G[ja, work[c]]
+        if q > 0 and not cholesky_solve(M, q, v, lam):
+            return False
+        for i in range(n):
+            acc = 0.0
+            for k in range(n):
+                acc -= Binv[i, k] * grad[k]
+            for a in range(q):
+                acc += W[i, work[a]] * lam[a]
+            p[i] = acc
+        size = 0.0
+        for i in range(n):
+            size = max(size, abs(p[i]))
+        if at_minimum or size <= 1e-13 * (1.0 + np.max(np.abs(x))):  # (a full step lands on it)
+            at_minimum = False
+            worst, k = -1e-12, -1
+            for a in range(q):
+                if work[a] >= meq and lam[a] < worst:
+                    worst, k = lam[a], a
+            if k < 0:
+                for j in range(m):
+                    mult[j] = 0.0
+                for a in range(q):
+                    mult[work[a]] = lam[a]
+                return True
+            in_work[work[k]] = False
+            for a in range(k, q - 1):
+                work[a] = work[a + 1]
+            q -= 1
+            continue
+        step, block = 1.0, -1
+        for j in range(meq, m):
+            if in_work[j]:
+                continue
+            cp = np.dot(C[j], p)
+            if cp < -1e-15:
+                room = (b[j] - np.dot(C[j], x)) / cp  # >= 0 at a feasible x
+                if room < step:
+                    step, block = max(room, 0.0), j
+        for i in range(n):
+            x[i] += step * p[i]
+        if block >= 0:
+            work[q] = block
+            in_work[block] = True
+            q += 1
+        else:
+            at_minimum = True
+    return False
+
+
+__all__ = ["cholesky_solve", "dual_qp", "primal_qp", "spd_inverse"]
