@@ -6,7 +6,11 @@ import json
 
 import pytest
 
+import vhip
 from vhip.cli import main
+from vhip.stepping import plan_step
+
+LIMITS = {"target_height": 0.8, "lambda_min": 0.981, "lambda_max": 19.62}
 
 pytestmark = pytest.mark.integration
 
@@ -113,7 +117,12 @@ def test_max_height_bounds_the_step(capsys):
     assert "0.800 .. 0.981 m above the support" in capsys.readouterr().out
     assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-height", "0.84"]) == 1
     out = capsys.readouterr().out
-    assert "(height_limit)" in out and "above max_height 0.84 m" in out and "reaches 0.874 m" in out
+    # the message gives the plan that breaks the limit least: plan_step's (the cheapest late enough)
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.45, 0, 0], half_sizes=(0.12, 0.06))
+    com, comd = [0.0, 0.0, 0.8], [0.9, 0.0, 0.0]
+    high = plan_step(stance, [target], com, comd, min_step_time=0.3, **LIMITS).height_range(com, comd)[1]
+    assert "(height_limit)" in out and "above max_height 0.84 m" in out and f"reaches {high:.3f} m" in out
     assert main(["step", "--speed", "1.0", "--max-height", "0.9"]) == 0
     assert "came to rest       yes" in capsys.readouterr().out
 
@@ -129,10 +138,16 @@ def test_cop_margin_is_kept_and_lowers_the_limit(capsys):
 
 
 def test_max_leg_length_bounds_the_step(capsys):
-    """At 0.9 m/s with a 0.3 s swing the stance leg stretches to 0.89 m before touchdown."""
+    """At 0.9 m/s with a 0.3 s swing the stance leg stretches to 0.86 m before touchdown (plan_step's profile;
+    0.89 m on the controller's latest-step one): 0.86 m refuses the step, naming the least it needs."""
     assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-leg-length", "0.86"]) == 1
     out = capsys.readouterr().out
-    assert "(reach_limit)" in out and "reaches 0.890 m from the stance contact's point" in out
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    target = vhip.Contact([0.45, 0, 0], half_sizes=(0.12, 0.06))
+    com, comd = [0.0, 0.0, 0.8], [0.9, 0.0, 0.0]
+    leg = plan_step(stance, [target], com, comd, min_step_time=0.3, **LIMITS).leg_lengths(com, comd)[0]
+    assert 0.86 < leg < 0.865
+    assert "(reach_limit)" in out and f"reaches {leg:.3f} m from the stance contact's point" in out
     assert "robot limits       leg length <= 0.86 m (step plans)" in out
     assert "one-step verdict   yes (initial state; plans also check the limits above)" in out
     assert main(["step", "--speed", "0.9", "--min-step-time", "0.3", "--max-leg-length", "0.95"]) == 0

@@ -225,8 +225,11 @@ def plan_pairs(
                     retry = solve(k, False, other)
                     if retry.code in (Code.OPTIMAL, Code.FEASIBLE):
                         ex2 = plan_excess(com, comd, other, retry, stance, contacts[k], limits, bounds)
-                        if limit_status(ex2) is None:
-                            res, out, ex, kind = retry, other, ex2, None
+                        kind2 = limit_status(ex2)
+                        if kind2 is None or max(ex2.height, ex2.leg, ex2.friction) < max(
+                            ex.height, ex.leg, ex.friction
+                        ):  # it keeps the limits, or breaks them less: what the message reports
+                            res, out, ex, kind = retry, other, ex2, kind2
                 if kind is not None:
                     statuses.append(kind.value)
                     excess = max(ex.height, ex.leg, ex.friction)
