@@ -168,3 +168,30 @@ def test_bad_input(kwargs, field):
     with pytest.raises(vhip.ProblemError) as err:
         plan_step(**args)
     assert err.value.field == field
+
+
+def test_a_state_that_needs_no_step_gets_a_plan_that_never_steps():
+    """Slow enough to stop on the stance foot: the cheapest plan keeps the CoP there (alpha 0, step time
+    inf), also where rounding left a switch value of 1e-16 (a step 10 s later, whose trajectory diverged
+    before it), and its trajectory comes to rest on the stance foot."""
+    stance = vhip.Contact([0, 0, 0], half_sizes=(0.12, 0.06))
+    for target, com, comd in (
+        (
+            vhip.Contact([0.572, 0.105, 0.0], half_sizes=(0.12, 0.06)),
+            [-0.019, -0.021, 0.777],
+            [0.356, -0.154, 0.069],
+        ),
+        (
+            vhip.Contact.from_rpy([0.539, 0.033, 0.0], (0.0, 0.0867, 0.0), half_sizes=(0.12, 0.06)),
+            [-0.042, 0.009, 0.783],
+            [0.566, 0.206, -0.204],
+        ),
+    ):
+        plan = plan_step(stance, [target], com, comd, min_step_time=0.2, **KW)
+        assert plan.found and plan.alpha == 0.0 and plan.step_time == math.inf
+        assert plan.step_time_range == (math.inf, math.inf)
+        end = plan.trajectory(com, comd, [0.0, 30.0])
+        assert (
+            np.linalg.norm(end["comd"][-1]) < 1e-9 and stance.margin(end["com"][-1]) >= -1e-9
+        )  # (on its edge)
+        assert end["support"].tolist() == [0.0, 0.0]

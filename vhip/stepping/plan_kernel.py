@@ -54,6 +54,11 @@ from .verdict import FLAT_TOLERANCE, SWING_TIME_TOO_LONG, alpha_search, hull_ome
 ALPHA_SCAN = 12
 """Samples of the switch ratio of the height-change plan (from 1 down) before its bisection."""
 
+BETA_ROUNDING = 1e-12
+"""A switch value :math:`\beta` below this times :math:`\\omega_i` is rounding: the plan keeps the CoP on
+the stance foot (no step, ``step_time`` infinite), where a step some 10 s later would follow a
+trajectory that only exists in exact arithmetic."""
+
 BISECTIONS = 50
 """Bisection steps of the step time (on beta) and of the blend (on its weight)."""
 
@@ -304,6 +309,10 @@ def plan_pair(
             return _fail(code, -1.0)
         b_lo, b_hi = beta_range(rows, nv, cx, cy, vx, vy, omega)
         b_lo = min(b_lo, b_hi)
+        if b_lo < BETA_ROUNDING * omega:  # a rounding-level switch is no switch: no step needed
+            b_lo = 0.0
+        if b_hi < BETA_ROUNDING * omega:
+            b_hi = 0.0
     else:
         code0, alpha_seed = alpha_search(rows, nv, st, lim, grid)
         if code0 != Code.FEASIBLE_VERDICT.value:

@@ -60,7 +60,9 @@ class StepPlan:
         message: One line saying why (with numbers when not found).
         contact: The chosen landing contact (None when not found).
         index: Its index among the candidates (None when not found).
-        step_time: Planned step (touchdown) time [s] from now; 0 means now.
+        step_time: Planned step (touchdown) time [s] from now; 0 means now, ``inf`` never: the
+            cheapest plan keeps the CoP on the stance foot (``alpha`` 0; the state can be brought
+            to rest there, as :class:`vhip.control.Stabilizer3D` would, without a step).
         step_time_range: ``(earliest, latest)`` step times [s] of the plan's
             stiffness profile (equal when the switch ratio is fixed: height
             change or binding limit); when not found, ``latest`` is the latest
@@ -149,7 +151,7 @@ class StepPlan:
                     nxt = self.step_time
                 cop = self.cop_takeoff if now < self.step_time else self.cop_landing
                 lam = float(lambdas[n - 1 - k])
-                if k == n - 1 and now >= self.step_time and tail is None:
+                if k == n - 1 and (now >= self.step_time or self.step_time == math.inf) and tail is None:
                     tail = _rest_tail(c, v, cop, lam, gravity, now)
                 if tail is not None:
                     c, v = _tail_state(tail, cop, lam, gravity, nxt)
