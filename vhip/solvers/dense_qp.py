@@ -67,6 +67,17 @@ def spd_inverse(B, out) -> bool:
 
 
 @jit
+def _projections(B, C):
+    """``(ok, B^-1, W = B^-1 C^T, G = C B^-1 C^T)``; ``ok`` False when ``B`` is not positive definite."""
+    n = B.shape[0]
+    Binv = np.empty((n, n))
+    if not spd_inverse(B, Binv):
+        return False, Binv, np.empty((n, C.shape[0])), np.empty((C.shape[0], C.shape[0]))
+    W = Binv @ C.T
+    return True, Binv, W, C @ W
+
+
+@jit
 def dual_qp(B, g, C, b, meq, x, mult) -> bool:
     r"""Goldfarb and Idnani's dual active-set method: :math:`\min \frac12 x^T B x + g^T x` subject to
     :math:`C_j x = b_j` for the first ``meq`` rows and :math:`C_j x \geq b_j` for the others.
@@ -80,11 +91,9 @@ def dual_qp(B, g, C, b, meq, x, mult) -> bool:
     """
     n = g.shape[0]
     m = b.shape[0]
-    Binv = np.empty((n, n))
-    if not spd_inverse(B, Binv):
+    ok, Binv, W, G = _projections(B, C)
+    if not ok:
         return False
-    W = Binv @ C.T  # (n, m)
-    G = C @ W  # (m, m)
     for i in range(n):
         x[i] = 0.0
         for k in range(n):
@@ -179,11 +188,9 @@ def primal_qp(B, g, C, b, meq, x, mult) -> bool:
     """
     n = g.shape[0]
     m = b.shape[0]
-    Binv = np.empty((n, n))
-    if not spd_inverse(B, Binv):
+    ok, Binv, W, G = _projections(B, C)
+    if not ok:
         return False
-    W = Binv @ C.T  # (n, m)
-    G = C @ W  # (m, m)
     work = np.zeros(m, np.int64)
     in_work = np.zeros(m, np.bool_)
     q = 0
