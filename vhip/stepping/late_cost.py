@@ -190,8 +190,10 @@ def _subproblem(B, gc, gh, gt, delta, u, low, high, h_rhs, t_rhs, om_lo, om_hi, 
 @jit
 def _gradients(u, low, high, delta, s, rows, nv, st, zg, phi, gc, gh, gt) -> None:
     r"""Gradients in the stiffnesses of the cost (exact), of h (exact) and of :math:`t_{sw}` (central
-    differences, :data:`FD_STEP`); a fixed stiffness has none."""
+    differences, :data:`FD_STEP`; one-sided where the other side leaves the :math:`\omega_i` at which
+    the stance rows allow a switch, 0 where both do); a fixed stiffness has none."""
     n = delta.shape[0]
+    t0 = _late_time(u, delta, s, rows, nv, st, phi)
     for r in range(n):
         if low[r] >= high[r]:
             gt[r] = 0.0
@@ -203,7 +205,14 @@ def _gradients(u, low, high, delta, s, rows, nv, st, zg, phi, gc, gh, gt) -> Non
         u[r] = keep - step
         t_minus = _late_time(u, delta, s, rows, nv, st, phi)
         u[r] = keep
-        gt[r] = (t_plus - t_minus) / (2.0 * step)
+        if math.isfinite(t_plus) and math.isfinite(t_minus):
+            gt[r] = (t_plus - t_minus) / (2.0 * step)
+        elif math.isfinite(t_plus) and math.isfinite(t0):
+            gt[r] = (t_plus - t0) / step
+        elif math.isfinite(t_minus) and math.isfinite(t0):
+            gt[r] = (t0 - t_minus) / step
+        else:
+            gt[r] = 0.0
     _profile(u, delta, phi)
     _cost_gradient(u, gc)
     _h_gradient(phi, delta, zg, gh)
