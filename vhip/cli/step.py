@@ -139,7 +139,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         type=number(-100.0, 100.0),
         metavar=("XMIN", "XMAX", "YMIN", "YMAX"),
         help="footholds of --map, world x and y [m] (default: the stance +-0.8 m x +-0.6 m and 0.5 m "
-        "around the linear pendulum's capture point), 50 per metre",
+        "around the linear pendulum's capture point), 50 per metre and at least 81 x 61",
     )
     out.add_argument(
         "--animate", metavar="FILE", help="render the run to .mp4 or .gif (needs the plot extra)"
@@ -350,7 +350,9 @@ def run(args: argparse.Namespace) -> int:
         )
     print("\n".join(lines))
     if args.json:
-        print(f"  saved              {result.save_json(args.json, run_settings(args))}")
+        settings = run_settings(args)
+        settings["duration"] = duration  # (the default depends on the run)
+        print(f"  saved              {result.save_json(args.json, settings)}")
     if args.plot:
         from ..viz.step_plots import save_step_figure
 

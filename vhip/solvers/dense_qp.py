@@ -22,11 +22,9 @@ import numpy as np
 from .._jit import jit
 
 
-@jit
-def cholesky_solve(M, q, v, out) -> bool:
-    """Solve ``M[:q, :q] out = v`` for a positive definite ``M`` (Cholesky in place on a copy); False when
-    it is not positive definite (dependent constraints)."""
-    L = np.zeros((q, q))
+@jit(inline="always")
+def _cholesky(M, q, L) -> bool:
+    """Lower Cholesky factor of ``M[:q, :q]`` into ``L``; False when it is not positive definite."""
     for i in range(q):
         for k in range(i + 1):
             acc = M[i, k]
@@ -38,6 +36,12 @@ def cholesky_solve(M, q, v, out) -> bool:
                 L[i, i] = math.sqrt(acc)
             else:
                 L[i, k] = acc / L[k, k]
+    return True
+
+
+@jit(inline="always")
+def _substitute(L, q, v, out) -> None:
+    """Solve ``L L^T out = v`` by forward and back substitution."""
     for i in range(q):
         acc = v[i]
         for j in range(i):
@@ -48,20 +52,32 @@ def cholesky_solve(M, q, v, out) -> bool:
         for j in range(i + 1, q):
             acc -= L[j, i] * out[j]
         out[i] = acc / L[i, i]
+
+
+@jit
+def cholesky_solve(M, q, v, out) -> bool:
+    """Solve ``M[:q, :q] out = v`` for a positive definite ``M`` (Cholesky); False when it is not
+    positive definite (dependent constraints)."""
+    L = np.empty((q, q))
+    if not _cholesky(M, q, L):
+        return False
+    _substitute(L, q, v, out)
     return True
 
 
 @jit
 def spd_inverse(B, out) -> bool:
-    """Inverse of a symmetric positive definite matrix by Cholesky; False when it is not one."""
+    """Inverse of a symmetric positive definite matrix (one Cholesky factor); False when it is not one."""
     n = B.shape[0]
-    col = np.zeros(n)
+    L = np.empty((n, n))
+    if not _cholesky(B, n, L):
+        return False
+    col = np.empty(n)
     e = np.zeros(n)
     for j in range(n):
-        e[:] = 0.0
         e[j] = 1.0
-        if not cholesky_solve(B, n, e, col):
-            return False
+        _substitute(L, n, e, col)
+        e[j] = 0.0
         out[:, j] = col
     return True
 

@@ -85,8 +85,8 @@ SWING_REFINEMENTS = (2,)
 N = 10, docs/notes/stepping.md)."""
 
 HOLD_TOLERANCE = (0.005, 0.05)
-"""How far [m], [m/s] the measured CoM state may be from the committed plan's prediction for a swing
-to keep following that plan when a replan finds none (:class:`StepStabilizer`, swing phase)."""
+"""``(position [m], velocity [m/s])``: how far the measured CoM state may be from the last plan's
+prediction for a swing to keep following that plan when a replan finds none (``hold``)."""
 
 
 class NoStepFound(NoSolutionFound):
@@ -658,6 +658,7 @@ def _refinements(value: Any, nb_steps: int) -> tuple[int, ...]:
 
 __all__ = [
     "COP_TOLERANCE",
+    "HOLD_TOLERANCE",
     "SWING_REFINEMENTS",
     "TIMES_KEPT",
     "TOUCHDOWN_NOW",

@@ -256,9 +256,10 @@ def plan_pairs(
             return _not_found(stance, status, message, elapsed, criterion, tuple(statuses), best_latest)
         if seen_swing:
             status = StepStatus.SWING_TIME_TOO_LONG
+            latest = _seconds(best_latest, data.min_step_time)
             message = (
                 f"every one-step plan lands before the minimum swing time {data.min_step_time:.3g} s "
-                f"(no plan touches down after {best_latest:.3g} s): allow a quicker step or a nearer foothold"
+                f"(no plan touches down after {latest} s): allow a quicker step or a nearer foothold"
             )
         else:
             status = StepStatus.TOO_FAST
@@ -266,6 +267,15 @@ def plan_pairs(
         return _not_found(stance, status, message, elapsed, criterion, tuple(statuses), best_latest)
     _, k, res, out = best
     return _found(stance, contacts[k], k, res, out, data, elapsed, criterion, tuple(statuses))
+
+
+def _seconds(value: float, other: float) -> str:
+    """``value`` [s] with the digits that tell it from ``other`` (3 significant, up to 6)."""
+    for digits in range(3, 7):
+        text = f"{value:.{digits}g}"
+        if text != f"{other:.{digits}g}":
+            return text
+    return text
 
 
 def _refusal(bounds: PlanBounds, k: int, ex: Excess) -> tuple[StepStatus, str]:

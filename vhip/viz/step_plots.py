@@ -112,8 +112,9 @@ def save_step_figure(
             label = "CoP (coloured by support)" if n == 0 else None
         top.plot(*result.cop[sel, :2].T, ".", color=_support_color(int(k)), ms=4, label=label)
     # open and under the CoPs, which end there
-    rest_label = "rest point" if result.came_to_rest else "rest point (not reached)"
-    top.plot(*result.rest_point[:2], "*", mfc="none", mec="k", ms=12, zorder=1.5, label=rest_label)
+    if len(result.t):  # (a run with no control cycle has no rest point to aim at)
+        rest_label = "rest point" if result.came_to_rest else "rest point (not reached)"
+        top.plot(*result.rest_point[:2], "*", mfc="none", mec="k", ms=12, zorder=1.5, label=rest_label)
     top.set_aspect("equal", adjustable="datalim")
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
@@ -158,7 +159,7 @@ def save_step_figure(
         ax.grid(alpha=0.3)
         ax.legend(fontsize="x-small", loc="upper right")
         if len(t) == 0:
-            ax.text(0.5, 0.3, "no control cycle: the run failed at its first", transform=ax.transAxes,
+            ax.text(0.5, 0.3, "no control cycle: the run failed at its first one", transform=ax.transAxes,
                     ha="center", va="center", color="0.3", bbox={"fc": "white", "ec": "0.8"})  # fmt: skip
     steps = len(touchdowns(result))
     if title is None:
@@ -206,7 +207,7 @@ def save_foothold_map(
     if fmap.within_limits is not None:  # capturable, but the plan to it breaks a robot limit: grey on top
         broken = fmap.capturable & ~fmap.within_limits
         overlay = np.zeros((*broken.shape, 4))
-        overlay[broken] = (0.45, 0.45, 0.45, 0.85)
+        overlay[broken] = (0.45, 0.45, 0.45, 1.0)
         ax.imshow(overlay, origin="lower", extent=extent, aspect="auto")
         handles.append(Patch(color=(0.45, 0.45, 0.45), label="capturable, but its plan breaks a robot limit"))
     if len(candidates):
