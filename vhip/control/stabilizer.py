@@ -37,7 +37,7 @@ def check_robot_limits(
     """Validated friction coefficient and CoM height limits [m] (None: unconstrained).
 
     At rest the contact force is vertical, so resting on a contact tilted by
-    :math:`\theta` needs :math:`\\mu \\geq \tan \theta`.
+    :math:`\\theta` needs :math:`\\mu \\geq \\tan \\theta`.
 
     Raises:
         ProblemError: A friction coefficient that is not > 0 and finite or too

@@ -158,12 +158,12 @@ class StepStabilizer(Controller):
             and every step plan is checked as :func:`vhip.stepping.plan_step` does (its first
             force, the force at touchdown and at rest on the landing contact; status
             ``friction_limit``). It must allow resting on every contact.
-        hold: In a swing, when a cycle's replan finds no plan (a robot limit broken, or no
-            profile late enough on the grids), keep following the last plan found, shifted by the
-            time since, while the state is on it (within :data:`HOLD_TOLERANCE` of its
+        hold: In a swing, when a cycle's replans find no plan (no profile late enough on any
+            grid, or each breaks a robot limit), keep following the last plan found, shifted by
+            the time since, while the state is on it (within :data:`HOLD_TOLERANCE` of its
             prediction) and before its touchdown (:attr:`held_cycles` counts those cycles).
             Replanning puts a new grid in s on the remaining motion, and near a limit the plans
-            on it can break the limit where the plan the CoM follows does not: without this, the
+            on it can fall short where the plan the CoM follows does not: without this, the
             controller could commit to a step and give it up a few cycles later.
 
     Raises:
@@ -541,7 +541,8 @@ class StepStabilizer(Controller):
         of one cycle can break a robot limit (or land too early) where the plan of the cycle
         before, which the CoM is following, does not. That plan still holds while the state
         is on it (within :data:`HOLD_TOLERANCE` of its prediction) and before its touchdown:
-        its takeoff CoP, and the stiffness it has now. None when it does not hold.
+        its takeoff CoP, and its stiffness averaged over this cycle (the controls' ``solution``
+        keeps the plan's own time origin). None when it does not hold.
         """
         if self._held is None or not self.hold:
             return None

@@ -55,7 +55,7 @@ ALPHA_SCAN = 12
 """Samples of the switch ratio of the height-change plan (from 1 down) before its bisection."""
 
 BETA_ROUNDING = 1e-12
-"""A switch value :math:`\beta` below this times :math:`\\omega_i` is rounding: the plan keeps the CoP on
+"""A switch value :math:`\\beta` below this times :math:`\\omega_i` is rounding: the plan keeps the CoP on
 the stance foot (no step, ``step_time`` infinite), where a step some 10 s later would follow a
 trajectory that only exists in exact arithmetic."""
 
