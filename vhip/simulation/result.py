@@ -371,6 +371,9 @@ class SimulationResult:
     def to_dict(self, settings: Mapping[str, Any] | None = None) -> dict[str, Any]:
         """Time series, contacts, pushes and metrics as a JSON-friendly dict.
 
+        ``"touchdowns"`` lists the support switches within a cycle (:class:`vhip.control.Touchdown`);
+        ``"support_switch_times"`` has every one, those at a cycle boundary too.
+
         Args:
             settings: What the run was made with (a controller's limits, a command's options), kept
                 as ``"settings"`` (JSON values only); None: no such entry.

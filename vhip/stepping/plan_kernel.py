@@ -184,10 +184,12 @@ def _blend_time(tau, phi_a, phi_b, st, rows, nv, lim, grid, lo, hi, work):
 @jit
 def _late_blend(
     phi, cost, flat, rows, nv, st, lim, grid, lo, hi, w_lo, w_hi, cap, min_step_time, latest_when_binding,
-    warm_omega, final,
+    warm_omega, proved, final,
 ):  # fmt: skip
     """The latest-step profile (the controller's), or the first blend from ``phi`` towards it that steps at
-    or after T (into ``final``): ``(found, beta, latest)``, ``latest`` the latest step when not found."""
+    or after T (into ``final``): ``(found, beta, latest)``, ``latest`` the latest step when not found.
+    ``proved``: :func:`vhip.stepping.bound.rejects` has already failed to prove that none lands late
+    enough (it is not tried again)."""
     n = grid.shape[1] - 1
     best = np.empty(n + 1)
     range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
@@ -196,9 +198,10 @@ def _late_blend(
     if warm_omega > 0.0:  # the previous cycle's latest step, refined: usually enough
         t_max, _, beta_max = latest_step_from(rows, nv, st, lim, grid, range_lo, range_hi, warm_omega, best)
     if t_max < min_step_time:
-        rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
-        if rejected:
-            return False, 0.0, bound
+        if not proved:
+            rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
+            if rejected:
+                return False, 0.0, bound
         t_max, _, beta_max = latest_step(rows, nv, st, lim, grid, range_lo, range_hi, best, math.inf)
     if t_max < min_step_time:
         return False, 0.0, t_max
@@ -425,7 +428,9 @@ def plan_pair(
         # latest-step profile, then the first blend towards it that reaches T
         final = np.empty(n + 1)
         sqp_ok = False
+        tried = False  # whether rejects could not prove that no plan lands late enough
         if flat and not latest_when_binding:
+            tried = True
             range_lo, range_hi = max(w_lo, math.sqrt(lim.lambda_min)), min(w_hi, cap)
             rejected, bound = rejects(rows, nv, st, lim, range_lo, range_hi, min_step_time)
             if rejected:
@@ -438,7 +443,7 @@ def plan_pair(
         if not sqp_ok:
             found, beta, latest = _late_blend(
                 phi, cost, flat, rows, nv, st, lim, grid, lo, hi, w_lo, w_hi, cap,
-                min_step_time, latest_when_binding, warm_omega, final,
+                min_step_time, latest_when_binding, warm_omega, tried, final,
             )  # fmt: skip
             if not found:
                 return _fail(SWING_TIME_TOO_LONG, latest)
