@@ -128,3 +128,20 @@ def test_step_figure_of_a_run_that_failed_at_its_first_cycle(tmp_path, monkeypat
     with pytest.raises(vhip.ProblemError) as info:
         save_step_figure(result, tmp_path / "bad.png", candidates=[offered[0], (0.45, 0.0, 0.0)])
     assert info.value.field == "candidates[1]"
+
+
+def test_step_figure_draws_the_height_limits(tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    from vhip.viz.step_plots import save_step_figure
+
+    _, result = stepping_run()
+    saved = []
+    monkeypatch.setattr(Figure, "savefig", lambda fig, path, **kw: saved.append(fig))
+    save_step_figure(result, tmp_path / "run.png", height_limits=(0.7, 0.9))
+    heights = saved[0].axes[2]  # top view, side view, then the height panel
+    drawn = [line.get_ydata()[0] for line in heights.lines if line.get_label() == "CoM height limit"]
+    assert drawn == [0.7] and any(line.get_ydata()[0] == 0.9 for line in heights.lines)
+    with pytest.raises(vhip.ProblemError) as info:
+        save_step_figure(result, tmp_path / "bad.png", height_limits=(None, "high"))
+    assert info.value.field == "height_limits"

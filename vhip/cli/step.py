@@ -356,7 +356,9 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         from ..viz.step_plots import save_step_figure
 
-        print(f"  figure             {save_step_figure(result, args.plot, candidates=candidates)}")
+        limits_drawn = (args.min_height, args.max_height)
+        saved = save_step_figure(result, args.plot, candidates=candidates, height_limits=limits_drawn)
+        print(f"  figure             {saved}")
     if args.map and not walk:
         print(f"  foothold map       {_save_map(args, stance, candidates, com, comd, limits)}")
     if args.animate and len(result.t) == 0:

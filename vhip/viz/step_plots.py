@@ -20,6 +20,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from .. import _validation as check
 from ..exceptions import ProblemError, RenderError
 from ..model.contact import Contact
 from ..simulation.result import SimulationResult
@@ -78,13 +79,18 @@ VELOCITY_ARROW_TIME = 0.25
 
 
 def save_step_figure(
-    result: SimulationResult, path: str | os.PathLike[str], title: str | None = None, candidates: Any = ()
+    result: SimulationResult,
+    path: str | os.PathLike[str],
+    title: str | None = None,
+    candidates: Any = (),
+    height_limits: tuple[float | None, float | None] = (None, None),
 ) -> str:
     """Save the figure of a stepping run (module docstring); returns the path.
 
     ``candidates``: the footholds the controller could choose from (contacts), outlined where the run did
     not use them. The start of the CoM and its initial velocity are marked, so that a run that failed at
-    its first cycle still shows the state and the footholds it was given.
+    its first cycle still shows the state and the footholds it was given. ``height_limits``: the
+    controller's ``(min_height, max_height)`` [m] (None: none), drawn on the height panel.
     """
     check_result(result)
     path = check_figure_path(path)
@@ -138,6 +144,9 @@ def save_step_figure(
     ax_h = fig.add_subplot(grid[0, 1])
     ax_h.plot(t, result.com[: len(t), 2] - heights, color=COLORS["com"], label="CoM above the support point")
     bounds_lines(ax_h, *result.rest_heights, "target height")
+    for n, limit in enumerate(v for v in height_limits if v is not None):
+        value = check.real("height_limits", limit, unit="m")
+        ax_h.axhline(value, color="tab:red", ls=":", lw=1.2, label="CoM height limit" if n == 0 else None)
     ax_h.set_ylabel("height [m]")
     ax_h.ticklabel_format(axis="y", useOffset=False)
     low, high = ax_h.get_ylim()
@@ -157,7 +166,7 @@ def save_step_figure(
         for td in touchdowns(result):
             ax.axvline(td, color="0.5", ls=":", lw=1.0)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize="x-small", loc="upper right")
+        ax.legend(fontsize="x-small", loc="best")
         if len(t) == 0:
             ax.text(0.5, 0.3, "no control cycle: the run failed at its first one", transform=ax.transAxes,
                     ha="center", va="center", color="0.3", bbox={"fc": "white", "ec": "0.8"})  # fmt: skip
