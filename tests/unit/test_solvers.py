@@ -130,6 +130,7 @@ def test_unknown_solver():
 def test_kernel_derivatives_match_finite_differences(rng):
     """Gradient and tridiagonal Hessian of h and gradient of the cost, used by the Newton steps."""
     from vhip.problem.boundedness import (
+        boundedness_derivatives,
         boundedness_residual_scaled,
         phi_from_lambdas,
         stiffness_variation_cost,
@@ -143,7 +144,7 @@ def test_kernel_derivatives_match_finite_differences(rng):
     phi = phi_from_lambdas(rng.uniform(1.0, 15.0, n), delta)
     alpha, beta = 0.09, 0.02
     grad, hd, h1 = np.empty(n), np.empty(n), np.empty(n)
-    kernel._boundedness_derivatives(phi, delta, alpha, beta, grad, hd, h1)
+    boundedness_derivatives(phi, delta, alpha, beta, grad, hd, h1)
     gf, work = np.empty(n), np.empty(n)
     kernel._cost_grad(phi, 1.0 / delta, gf, work)
     eps = 1e-6
@@ -157,8 +158,8 @@ def test_kernel_derivatives_match_finite_differences(rng):
         fp, fm = stiffness_variation_cost(phi + e, delta), stiffness_variation_cost(phi - e, delta)
         assert np.isclose(gf[i], (fp - fm) / (2 * e[i + 1]), rtol=1e-5, atol=1e-6)
         gp, gm = np.empty(n), np.empty(n)
-        kernel._boundedness_derivatives(phi + e, delta, alpha, beta, gp, np.empty(n), np.empty(n))
-        kernel._boundedness_derivatives(phi - e, delta, alpha, beta, gm, np.empty(n), np.empty(n))
+        boundedness_derivatives(phi + e, delta, alpha, beta, gp, np.empty(n), np.empty(n))
+        boundedness_derivatives(phi - e, delta, alpha, beta, gm, np.empty(n), np.empty(n))
         hess[:, i] = (gp - gm) / (2 * e[i + 1])
     assert np.allclose(np.diag(hess), hd, rtol=1e-5)
     assert np.allclose(np.diag(hess, 1), h1[:-1], rtol=1e-5)

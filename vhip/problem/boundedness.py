@@ -121,6 +121,42 @@ def boundedness_residual(
     return boundedness_residual_scaled(phi, delta, zbar / gravity, zbar_deriv / gravity)
 
 
+@jit(inline="always")
+def boundedness_derivatives(phi, delta, alpha, beta, grad, hd, h1):
+    """h(phi) of Eq. (44) [s], its gradient and its tridiagonal Hessian in phi[1..N] (``grad[j]`` is
+    d/dphi_{j+1}; ``hd`` the diagonal, ``h1`` the first off-diagonal).
+
+    With q = sqrt(phi) and S = q_a + q_b, the term T = delta / S has
+    dT/dphi_a = -delta / (2 q_a S^2), d2T/dphi_a^2 = delta (S + 2 q_a) / (4 q_a^3 S^3)
+    and d2T/dphi_a dphi_b = delta / (2 q_a q_b S^3). ``alpha = zbar / g``, ``beta = zbar_deriv / g``.
+    """
+    n = delta.shape[0]
+    total = 0.0
+    q_lo = 0.0
+    inv_lo = 0.0
+    for j in range(n):
+        q_hi = math.sqrt(phi[j + 1])
+        inv_hi = 1.0 / q_hi
+        inv_s = 1.0 / (q_hi + q_lo)
+        dt = delta[j] * inv_s
+        total += dt
+        c2 = 0.5 * dt * inv_s  # delta / (2 S^2)
+        c3 = c2 * inv_s  # delta / (2 S^3)
+        grad[j] = -c2 * inv_hi  # phi_{j+1} (index j) as the upper end of term j
+        hd[j] = 0.5 * c3 * (q_hi + q_lo + 2.0 * q_hi) * inv_hi * inv_hi * inv_hi
+        h1[j] = 0.0
+        if j >= 1:  # phi_j (index j - 1) as the lower end of term j
+            grad[j - 1] -= c2 * inv_lo
+            hd[j - 1] += 0.5 * c3 * (q_hi + 3.0 * q_lo) * inv_lo * inv_lo * inv_lo
+            h1[j - 1] = c3 * inv_lo * inv_hi
+        q_lo = q_hi
+        inv_lo = inv_hi
+    total -= alpha * q_lo + beta
+    grad[n - 1] -= 0.5 * alpha * inv_lo
+    hd[n - 1] += 0.25 * alpha * inv_lo * inv_lo * inv_lo
+    return total
+
+
 @jit
 def lambdas_from_phi(phi: NDArray[np.float64], delta: NDArray[np.float64]) -> NDArray[np.float64]:
     r"""Piecewise-constant stiffnesses :math:`\lambda_j = (\varphi_{j+1} - \varphi_j) / \Delta_j` [s^-2]."""
@@ -131,14 +167,21 @@ def lambdas_from_phi(phi: NDArray[np.float64], delta: NDArray[np.float64]) -> ND
     return out
 
 
+@jit(inline="always")
+def phi_from_lambdas_into(
+    lambdas: NDArray[np.float64], delta: NDArray[np.float64], out: NDArray[np.float64]
+) -> None:
+    r""":math:`\varphi_0 = 0, \dots, \varphi_N` from the stiffnesses into ``out``, Eq. (26) [s^-2]."""
+    out[0] = 0.0
+    for j in range(delta.shape[0]):
+        out[j + 1] = out[j] + lambdas[j] * delta[j]
+
+
 @jit
 def phi_from_lambdas(lambdas: NDArray[np.float64], delta: NDArray[np.float64]) -> NDArray[np.float64]:
     r""":math:`\varphi_0 = 0, \dots, \varphi_N` from the stiffnesses, Eq. (26) [s^-2]."""
-    n = delta.shape[0]
-    out = np.empty(n + 1)
-    out[0] = 0.0
-    for j in range(n):
-        out[j + 1] = out[j] + lambdas[j] * delta[j]
+    out = np.empty(delta.shape[0] + 1)
+    phi_from_lambdas_into(lambdas, delta, out)
     return out
 
 
@@ -157,12 +200,14 @@ def stiffness_variation_cost(phi: NDArray[np.float64], delta: NDArray[np.float64
 __all__ = [
     "GRID_ROWS",
     "MAX_NB_STEPS",
+    "boundedness_derivatives",
     "boundedness_integral",
     "boundedness_residual",
     "boundedness_residual_scaled",
     "lambdas_from_phi",
     "packed_grid",
     "phi_from_lambdas",
+    "phi_from_lambdas_into",
     "stiffness_variation_cost",
     "stiffness_variation_hessian",
     "uniform_grid",

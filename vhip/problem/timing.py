@@ -49,6 +49,34 @@ def switch_times_into(phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, out: 
 
 
 @jit
+def mean_stiffness(phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, start: float, end: float) -> float:
+    r"""Mean stiffness [s^-2] of a plan over the times ``[start, end]`` [s] from its start.
+
+    The stiffness is :math:`\lambda_j` on segment ``j``, which lasts :func:`segment_duration`
+    (Eq. (53); the last one, ``j = 0``, without end): the mean is
+    :math:`\frac{1}{t_1 - t_0} \sum_j \lambda_j |[t_0, t_1] \cap \text{segment } j|`, and the
+    stiffness at ``start`` when ``end <= start``.
+    """
+    n = lambdas.shape[0]
+    entry = 0.0
+    total = 0.0
+    for k in range(n):
+        j = n - 1 - k
+        leave = math.inf if j == 0 else entry + segment_duration(phi, lambdas, s, j)
+        if not end > start:
+            if start < leave:
+                return lambdas[j]
+        else:
+            overlap = min(leave, end) - max(entry, start)
+            if overlap > 0.0:
+                total += lambdas[j] * overlap
+            if leave >= end:
+                return total / (end - start)
+        entry = leave
+    return lambdas[0]
+
+
+@jit
 def segment_height_range(
     zbar: float, zbar_deriv: float, lambda_: float, gravity: float, duration: float
 ) -> tuple[float, float, float, float]:
@@ -220,12 +248,14 @@ def _warmup() -> None:
     phi = phi_from_lambdas(lambdas, np.ascontiguousarray(delta))
     out = np.empty(3)
     switch_times_into(phi, lambdas, np.ascontiguousarray(s), out)
+    mean_stiffness(phi, lambdas, np.ascontiguousarray(s), 0.0, 0.03)  # as a plan's solution holds them
     state = np.array([0.0, 0.0, 0.8])
     segment_max_distance(state, state, np.zeros(3), np.zeros(3), 12.0, 9.81, 0.1)
     plan_height_range(phi, lambdas, np.ascontiguousarray(s), 0.8, 0.1, 9.81)
 
 
 __all__ = [
+    "mean_stiffness",
     "plan_height_range",
     "segment_duration",
     "segment_height_range",

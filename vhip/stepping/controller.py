@@ -66,6 +66,7 @@ from ..model.constants import DEFAULT_GRAVITY
 from ..model.contact import Contact
 from ..model.pendulum import integrate_unchecked
 from ..problem.boundedness import MAX_NB_STEPS
+from ..problem.timing import mean_stiffness
 from .capturable import StepSetup, codes_for, landing_pairs, setup
 from .heights import plan_bounds
 from .model import OVERLAP_TOLERANCE, check_point_margin, check_stance, horizontal_vertices, polygons_overlap
@@ -627,14 +628,9 @@ class StepStabilizer(Controller):
 
 
 def _mean_stiffness(solution: Any, start: float, end: float) -> float:
-    """Mean stiffness [s^-2] of a capture solution over the times [start, end] [s] (its profile is
-    piecewise constant in time, switching at ``solution.switch_times``)."""
-    switches = solution.switch_times
-    marks = np.union1d([start, end], switches[(switches > start) & (switches < end)])
-    if not marks[-1] > marks[0]:
-        return float(solution.lambda_from_t([start])[0])
-    widths = np.diff(marks)
-    return float(np.dot(solution.lambda_from_t(marks[:-1] + 0.5 * widths), widths) / (marks[-1] - marks[0]))
+    """Mean stiffness [s^-2] of a capture solution over the times [start, end] [s]
+    (:func:`vhip.problem.timing.mean_stiffness`)."""
+    return mean_stiffness(solution.phi, solution.lambdas, solution.problem.s, start, end)
 
 
 def _refinements(value: Any, nb_steps: int) -> tuple[int, ...]:

@@ -36,7 +36,12 @@ import math
 import numpy as np
 
 from .._jit import jit
-from ..problem.boundedness import boundedness_residual_scaled, stiffness_variation_cost
+from ..problem.boundedness import (
+    boundedness_derivatives,
+    boundedness_residual_scaled,
+    phi_from_lambdas_into,
+    stiffness_variation_cost,
+)
 from ..solvers.dense_qp import dual_qp, primal_qp
 from .core import beta_range
 from .timing import root_between, switch_range, switch_time
@@ -56,7 +61,8 @@ MULTIPLIER_CAP = 1e9
 
 ELASTIC_PRICE = 10.0
 """A subproblem whose linearised constraints the bounds cannot meet is solved elastic: missing them
-costs this times the merit function's penalty per unit (then a shorter step towards feasibility)."""
+costs this times the merit function's penalty per unit, and at least 1e6 [s^-4 per s] (then a
+shorter step towards feasibility; the penalty itself is then raised to at least 1e3)."""
 
 NEAR_FEASIBLE = 1e-9
 """An iterate whose constraints hold to this (h [s]; the swing time with half of :data:`TIME_SLACK`
@@ -66,18 +72,10 @@ FD_STEP = 1e-6
 """Relative step of the central differences of :math:`t_{sw}` in each stiffness."""
 
 
-@jit(inline="always")
-def _profile(u, delta, phi) -> None:
-    """:math:`\\varphi_{j+1} = \\varphi_j + \\lambda_j \\Delta_j`, :math:`\\varphi_0 = 0`."""
-    phi[0] = 0.0
-    for j in range(delta.shape[0]):
-        phi[j + 1] = phi[j] + u[j] * delta[j]
-
-
 @jit
 def _late_time(u, delta, s, rows, nv, st, phi) -> float:
     """Step time [s] of the stiffnesses ``u`` at the latest switch the stance rows allow (-inf: none)."""
-    _profile(u, delta, phi)
+    phi_from_lambdas_into(u, delta, phi)
     n = delta.shape[0]
     if not phi[n] > 0.0:
         return -math.inf
@@ -88,22 +86,17 @@ def _late_time(u, delta, s, rows, nv, st, phi) -> float:
 
 
 @jit
-def _h_gradient(phi, delta, zg, grad) -> None:
-    r""":math:`\partial h / \partial \lambda_r = \Delta_r \sum_{j > r} \partial h / \partial \varphi_j`."""
+def _h_gradient(phi, delta, zg, zdg, grad) -> None:
+    r""":math:`\partial h / \partial \lambda_r = \Delta_r \sum_{j > r} \partial h / \partial \varphi_j`, from
+    :func:`vhip.problem.boundedness.boundedness_derivatives` (the gradient in :math:`\varphi`)."""
     n = delta.shape[0]
-    q = np.empty(n + 1)
-    for j in range(n + 1):
-        q[j] = math.sqrt(phi[j])
-    dphi = np.zeros(n + 1)
-    for j in range(n):  # term delta_j / (q_j + q_{j+1})
-        w = -delta[j] / (q[j] + q[j + 1]) ** 2
-        if j > 0:
-            dphi[j] += w * 0.5 / q[j]
-        dphi[j + 1] += w * 0.5 / q[j + 1]
-    dphi[n] -= zg * 0.5 / q[n]
+    dphi = np.empty(n)
+    hd = np.empty(n)
+    h1 = np.empty(n)
+    boundedness_derivatives(phi, delta, zg, zdg, dphi, hd, h1)
     acc = 0.0
     for r in range(n - 1, -1, -1):
-        acc += dphi[r + 1]
+        acc += dphi[r]  # d h / d phi_{r+1}
         grad[r] = delta[r] * acc
 
 
@@ -188,12 +181,12 @@ def _subproblem(B, gc, gh, gt, delta, u, low, high, h_rhs, t_rhs, om_lo, om_hi, 
 
 
 @jit
-def _gradients(u, low, high, delta, s, rows, nv, st, zg, phi, gc, gh, gt) -> None:
+def _gradients(u, t0, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt) -> None:
     r"""Gradients in the stiffnesses of the cost (exact), of h (exact) and of :math:`t_{sw}` (central
     differences, :data:`FD_STEP`; one-sided where the other side leaves the :math:`\omega_i` at which
-    the stance rows allow a switch, 0 where both do); a fixed stiffness has none."""
+    the stance rows allow a switch, 0 where both do; ``t0`` is the step time at ``u``); a fixed
+    stiffness has none."""
     n = delta.shape[0]
-    t0 = _late_time(u, delta, s, rows, nv, st, phi)
     for r in range(n):
         if low[r] >= high[r]:
             gt[r] = 0.0
@@ -213,9 +206,9 @@ def _gradients(u, low, high, delta, s, rows, nv, st, zg, phi, gc, gh, gt) -> Non
             gt[r] = (t0 - t_minus) / step
         else:
             gt[r] = 0.0
-    _profile(u, delta, phi)
+    phi_from_lambdas_into(u, delta, phi)
     _cost_gradient(u, gc)
-    _h_gradient(phi, delta, zg, gh)
+    _h_gradient(phi, delta, zg, zdg, gh)
     for r in range(n):
         if low[r] >= high[r]:
             gh[r] = 0.0
@@ -286,12 +279,12 @@ def cheapest_late_profile(
     best_cost = math.inf
     iterations = 0
     converged = False
-    _gradients(u, low, high, delta, s, rows, nv, st, zg, phi, gc, gh, gt)
+    _gradients(u, t, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt)
     for it in range(SQP_ITERATIONS):
         iterations = it + 1
         if not (math.isfinite(t) and np.all(np.isfinite(gt))):
             return False, 0.0, iterations
-        _profile(u, delta, phi)
+        phi_from_lambdas_into(u, delta, phi)
         solved = False
         elastic = False
         for attempt in range(2):  # then with the model's Hessian reset to the cost's
@@ -334,7 +327,7 @@ def cheapest_late_profile(
         # damped BFGS update of the Lagrangian's Hessian
         sv = trial - u
         old_gl = gc - mult[0] * gh - mult[1] * gt
-        _gradients(trial, low, high, delta, s, rows, nv, st, zg, phi, gc, gh, gt)
+        _gradients(trial, t2, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt)
         yv = gc - mult[0] * gh - mult[1] * gt - old_gl
         bs = B @ sv
         sbs = np.dot(sv, bs)
@@ -360,7 +353,7 @@ def cheapest_late_profile(
         for r in range(n):
             u[r] = best[r]
     # restore h exactly at this omega_i, then check every requirement
-    _profile(u, delta, phi)
+    phi_from_lambdas_into(u, delta, phi)
     omega = math.sqrt(phi[n])
     work = np.empty((6, n + 1))
     ok, b_lo, _, _, _ = switch_range(omega, rows, nv, st, lim, grid, lo, hi, work)

@@ -31,6 +31,7 @@ import numpy as np
 from ..._jit import jit, warmup
 from ...model.roots import illinois_update, secant_point
 from ...problem.boundedness import (
+    boundedness_derivatives,
     boundedness_residual_scaled,
     packed_grid,
     stiffness_variation_cost,
@@ -76,41 +77,6 @@ def _cost_grad(phi, inv_delta, grad, lam):
             grad[j - 1] = prev_g * inv_delta[j - 1] - g * inv_delta[j]
         prev_g = g
     grad[n - 1] = prev_g * inv_delta[n - 1]
-    return total
-
-
-@jit(inline="always")
-def _boundedness_derivatives(phi, delta, alpha, beta, grad, hd, h1):
-    """h(phi) of Eq. (44), its gradient and its tridiagonal Hessian in phi[1..N].
-
-    With q = sqrt(phi) and S = q_a + q_b, the term T = delta / S has
-    dT/dphi_a = -delta / (2 q_a S^2), d2T/dphi_a^2 = delta (S + 2 q_a) / (4 q_a^3 S^3)
-    and d2T/dphi_a dphi_b = delta / (2 q_a q_b S^3). ``alpha = zbar / g``, ``beta = zbar_deriv / g``.
-    """
-    n = delta.shape[0]
-    total = 0.0
-    q_lo = 0.0
-    inv_lo = 0.0
-    for j in range(n):
-        q_hi = math.sqrt(phi[j + 1])
-        inv_hi = 1.0 / q_hi
-        inv_s = 1.0 / (q_hi + q_lo)
-        dt = delta[j] * inv_s
-        total += dt
-        c2 = 0.5 * dt * inv_s  # delta / (2 S^2)
-        c3 = c2 * inv_s  # delta / (2 S^3)
-        grad[j] = -c2 * inv_hi  # phi_{j+1} (index j) as the upper end of term j
-        hd[j] = 0.5 * c3 * (q_hi + q_lo + 2.0 * q_hi) * inv_hi * inv_hi * inv_hi
-        h1[j] = 0.0
-        if j >= 1:  # phi_j (index j - 1) as the lower end of term j
-            grad[j - 1] -= c2 * inv_lo
-            hd[j - 1] += 0.5 * c3 * (q_hi + 3.0 * q_lo) * inv_lo * inv_lo * inv_lo
-            h1[j - 1] = c3 * inv_lo * inv_hi
-        q_lo = q_hi
-        inv_lo = inv_hi
-    total -= alpha * q_lo + beta
-    grad[n - 1] -= 0.5 * alpha * inv_lo
-    hd[n - 1] += 0.25 * alpha * inv_lo * inv_lo * inv_lo
     return total
 
 
@@ -459,7 +425,7 @@ def active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws):
     for it in range(max_iter):
         m = _blocks(act, n, blk, red)
         f = _cost_grad(phi, inv_delta, gf, work)
-        h = _boundedness_derivatives(phi, delta, alpha, beta, gh, hhd, hh1)
+        h = boundedness_derivatives(phi, delta, alpha, beta, gh, hhd, hh1)
         if m == 0:
             if abs(h) > TOL_H:
                 # over-constrained working set: release the latest inequality
@@ -497,7 +463,7 @@ def active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws):
                 if t == 1.0 and block_row == 0 and step_max <= CONVERGED_STEP * scale_phi:
                     # quadratic convergence: the next step would be ~ step^2; check KKT at the new point
                     _cost_grad(phi, inv_delta, gf, work)
-                    h = _boundedness_derivatives(phi, delta, alpha, beta, gh, hhd, hh1)
+                    h = boundedness_derivatives(phi, delta, alpha, beta, gh, hhd, hh1)
                     if abs(h) <= TOL_H:
                         worst = _worst_multiplier(act, gf, gh, mu, n, work, gy)
                         if worst < 0:
