@@ -61,6 +61,7 @@ KERNEL_GROUPS: dict[str, tuple[str, ...]] = {
         "vhip.stepping.bound",
         "vhip.stepping.verdict",
         "vhip.solvers.dense_qp",
+        "vhip.solvers.box_qp",
         "vhip.stepping.late_cost",
         "vhip.stepping.plan_kernel",
         "vhip.stepping.heights",

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize
 
+from vhip.solvers.box_qp import box_dual_qp
 from vhip.solvers.dense_qp import cholesky_solve, dual_qp, primal_qp, spd_inverse
 
 
@@ -50,6 +51,51 @@ def test_random_problems_meet_the_kkt_conditions_and_match_slsqp(method):
         _check_kkt(B, g, C, b, meq, x, mu)
         ref = _slsqp(B, g, C, b, meq, x0)
         assert 0.5 * x @ B @ x + g @ x <= ref.fun + 1e-7 * (1.0 + abs(ref.fun))
+
+
+def _box_problem(rng):
+    B, g, C, b, meq, x0 = _problem(rng)
+    n = len(g)
+    lower = x0 - rng.uniform(0.0, 1.0, n)  # x0 within the bounds: feasible
+    upper = x0 + rng.uniform(0.0, 1.0, n)
+    lower[rng.random(n) < 0.2] = -np.inf
+    upper[rng.random(n) < 0.2] = np.inf
+    return B, g, C, b, meq, lower, upper, x0
+
+
+def test_box_dual_qp_meets_the_kkt_conditions_and_matches_the_general_form():
+    """Bounds apart (box_dual_qp) against the same problem with the bounds as rows (dual_qp, SLSQP)."""
+    rng = np.random.default_rng(11)
+    active_bounds = 0
+    for _ in range(200):
+        B, g, C, b, meq, lower, upper, x0 = _box_problem(rng)
+        n, m = len(g), len(b)
+        x, mu = np.empty(n), np.empty(m + 2 * n)
+        assert box_dual_qp(B, g, C, b, meq, lower, upper, x, mu)
+        finite_lo, finite_hi = np.isfinite(lower), np.isfinite(upper)
+        Cf = np.vstack([C, np.eye(n)[finite_lo], -np.eye(n)[finite_hi]])
+        bf = np.concatenate([b, lower[finite_lo], -upper[finite_hi]])
+        muf = np.concatenate([mu[:m], mu[m : m + n][finite_lo], mu[m + n :][finite_hi]])
+        assert not mu[m : m + n][~finite_lo].any() and not mu[m + n :][~finite_hi].any()
+        _check_kkt(B, g, Cf, bf, meq, x, muf)
+        x2, mu2 = np.zeros(n), np.empty(len(bf))
+        assert dual_qp(B, g, Cf, bf, meq, x2, mu2)
+        assert np.allclose(x, x2, atol=1e-9)
+        ref = _slsqp(B, g, Cf, bf, meq, x0)
+        assert 0.5 * x @ B @ x + g @ x <= ref.fun + 1e-7 * (1.0 + abs(ref.fun))
+        active_bounds += int(np.count_nonzero(mu[m:] > 1e-9))
+    assert active_bounds > 100  # the bounds do bind
+
+
+def test_box_dual_qp_refuses_what_it_cannot_solve():
+    x, mu = np.zeros(2), np.empty(1 + 4)
+    C, b = np.array([[1.0, 1.0]]), np.array([3.0])  # x0 + x1 >= 3 with both at most 1
+    assert not box_dual_qp(np.eye(2), np.zeros(2), C, b, 0, np.full(2, -1.0), np.ones(2), x, mu)
+    assert not box_dual_qp(-np.eye(2), np.zeros(2), C, b, 0, np.full(2, -1.0), np.ones(2), x, mu)
+    C2 = np.array([[1.0, 0.0]])  # x0 = 2 and x0 <= 1
+    assert not box_dual_qp(
+        np.eye(2), np.zeros(2), C2, np.array([2.0]), 1, np.full(2, -5.0), np.ones(2), x, mu
+    )
 
 
 def test_infeasible_problem_is_refused():

@@ -8,9 +8,13 @@ return the multipliers :math:`\mu` of :math:`B x + g = C^T \mu`:
   needs no feasible point; it can fail on degenerate problems;
 * :func:`primal_qp` starts from a feasible point and keeps feasibility.
 
-They are meant for a few tens of variables and constraints (the SQP of
-:mod:`vhip.stepping.late_cost`): the projections come from :math:`B^{-1} C^T` and
-:math:`C B^{-1} C^T`, computed once, and a small Cholesky solve per iteration.
+They are meant for a few tens of variables and constraints (the elastic subproblems of the SQP of
+:mod:`vhip.stepping.late_cost`; its other subproblems have their bounds apart,
+:mod:`vhip.solvers.box_qp`): the projections come from :math:`B^{-1} C^T` and
+:math:`C B^{-1} C^T`, computed once, and a small Cholesky solve per iteration. At these sizes the
+loops avoid what costs more than the arithmetic: calls into BLAS for short products (:func:`dot`,
+:func:`row_dot`), a view per matrix row (two atomic reference-count updates each), and divisions
+(the Cholesky factor keeps its diagonal's reciprocals).
 """
 
 from __future__ import annotations
@@ -23,8 +27,30 @@ from .._jit import jit
 
 
 @jit(inline="always")
+def dot(a, b) -> float:
+    """Dot product of two short vectors, as a loop: for a few tens of entries the call into BLAS
+    that ``np.dot`` makes costs more than the products."""
+    acc = 0.0
+    for i in range(a.shape[0]):
+        acc += a[i] * b[i]
+    return acc
+
+
+@jit(inline="always")
+def row_dot(C, j, x) -> float:
+    """``C[j] . x`` without the row's view: in the active-set loops a view per row costs two atomic
+    reference-count updates, more than the products."""
+    acc = 0.0
+    for i in range(x.shape[0]):
+        acc += C[j, i] * x[i]
+    return acc
+
+
+@jit(inline="always")
 def _cholesky(M, q, L) -> bool:
-    """Lower Cholesky factor of ``M[:q, :q]`` into ``L``; False when it is not positive definite."""
+    """Lower Cholesky factor of ``M[:q, :q]`` into ``L``, with the *reciprocals* of its diagonal on
+    ``L``'s diagonal (the solves then multiply: divisions are what a small factor waits for); False
+    when ``M`` is not positive definite."""
     for i in range(q):
         for k in range(i + 1):
             acc = M[i, k]
@@ -33,25 +59,25 @@ def _cholesky(M, q, L) -> bool:
             if i == k:
                 if not acc > 1e-14 * max(1.0, abs(M[i, i])):
                     return False
-                L[i, i] = math.sqrt(acc)
+                L[i, i] = 1.0 / math.sqrt(acc)
             else:
-                L[i, k] = acc / L[k, k]
+                L[i, k] = acc * L[k, k]
     return True
 
 
 @jit(inline="always")
 def _substitute(L, q, v, out) -> None:
-    """Solve ``L L^T out = v`` by forward and back substitution."""
+    """Solve ``L L^T out = v`` by forward and back substitution (``L`` from :func:`_cholesky`)."""
     for i in range(q):
         acc = v[i]
         for j in range(i):
             acc -= L[i, j] * out[j]
-        out[i] = acc / L[i, i]
+        out[i] = acc * L[i, i]
     for i in range(q - 1, -1, -1):
         acc = out[i]
         for j in range(i + 1, q):
             acc -= L[j, i] * out[j]
-        out[i] = acc / L[i, i]
+        out[i] = acc * L[i, i]
 
 
 @jit
@@ -67,18 +93,27 @@ def cholesky_solve(M, q, v, out) -> bool:
 
 @jit
 def spd_inverse(B, out) -> bool:
-    """Inverse of a symmetric positive definite matrix (one Cholesky factor); False when it is not one."""
+    r"""Inverse of a symmetric positive definite matrix into ``out``: :math:`B^{-1} = L^{-T} L^{-1}`
+    from its Cholesky factor's inverse; False when it is not positive definite."""
     n = B.shape[0]
     L = np.empty((n, n))
     if not _cholesky(B, n, L):
         return False
-    col = np.empty(n)
-    e = np.zeros(n)
+    inv = np.zeros((n, n))  # L^-1, lower triangular
     for j in range(n):
-        e[j] = 1.0
-        _substitute(L, n, e, col)
-        e[j] = 0.0
-        out[:, j] = col
+        inv[j, j] = L[j, j]
+        for i in range(j + 1, n):
+            acc = 0.0
+            for k in range(j, i):
+                acc -= L[i, k] * inv[k, j]
+            inv[i, j] = acc * L[i, i]
+    for i in range(n):
+        for j in range(i + 1):
+            acc = 0.0
+            for k in range(i, n):
+                acc += inv[k, i] * inv[k, j]
+            out[i, j] = acc
+            out[j, i] = acc
     return True
 
 
@@ -135,7 +170,7 @@ def dual_qp(B, g, C, b, meq, x, mult) -> bool:
         for j in range(m):
             if is_active[j]:
                 continue
-            sj = np.dot(C[j], x) - b[j]
+            sj = row_dot(C, j, x) - b[j]
             viol = abs(sj) if j < meq else -sj
             if viol > worst:
                 worst, p = viol, j
@@ -143,7 +178,7 @@ def dual_qp(B, g, C, b, meq, x, mult) -> bool:
             for a in range(q):
                 mult[active[a]] = sign[active[a]] * u[a]
             return True
-        sign[p] = -1.0 if (p < meq and np.dot(C[p], x) - b[p] > 0.0) else 1.0
+        sign[p] = -1.0 if (p < meq and row_dot(C, p, x) - b[p] > 0.0) else 1.0
         sp = sign[p]
         u[q] = 0.0
         for _ in range(m + 2):  # steps until p is added
@@ -164,8 +199,8 @@ def dual_qp(B, g, C, b, meq, x, mult) -> bool:
             for a in range(q):
                 if active[a] >= meq and r[a] > 1e-15 and u[a] / r[a] < t1:
                     t1, k = u[a] / r[a], a
-            zn = sp * np.dot(z, C[p])
-            slack = sp * (b[p] - np.dot(C[p], x))
+            zn = sp * row_dot(C, p, z)
+            slack = sp * (b[p] - row_dot(C, p, x))
             t2 = slack / zn if zn > 1e-14 * max(1.0, G[p, p]) else math.inf
             step = min(t1, t2)
             if step == math.inf:
@@ -268,9 +303,9 @@ def primal_qp(B, g, C, b, meq, x, mult) -> bool:
         for j in range(meq, m):
             if in_work[j]:
                 continue
-            cp = np.dot(C[j], p)
+            cp = row_dot(C, j, p)
             if cp < -1e-15:
-                room = (b[j] - np.dot(C[j], x)) / cp  # >= 0 at a feasible x
+                room = (b[j] - row_dot(C, j, x)) / cp  # >= 0 at a feasible x
                 if room < step:
                     step, block = max(room, 0.0), j
         for i in range(n):
@@ -284,4 +319,4 @@ def primal_qp(B, g, C, b, meq, x, mult) -> bool:
     return False
 
 
-__all__ = ["cholesky_solve", "dual_qp", "primal_qp", "spd_inverse"]
+__all__ = ["cholesky_solve", "dot", "dual_qp", "primal_qp", "row_dot", "spd_inverse"]

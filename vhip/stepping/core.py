@@ -84,24 +84,41 @@ def stance_row(rows, r, cx, cy, vx, vy) -> tuple[float, float, float]:
 
 
 @jit(inline="always")
-def beta_range(rows, nv, cx, cy, vx, vy, omega) -> tuple[float, float]:
-    r"""Range of :math:`\beta = \alpha \omega_i` allowed by the stance rows at :math:`\omega_i` [s^-1].
+def beta_range_slope(rows, nv, cx, cy, vx, vy, omega) -> tuple[float, float, float]:
+    r"""Range of :math:`\beta = \alpha \omega_i` allowed by the stance rows at :math:`\omega_i` [s^-1],
+    and the slope :math:`d\beta_{lo} / d\omega_i` of its lower end.
 
     Row r reads :math:`u_r \omega_i - b_r \beta \geq w_r` with :math:`u_r = b_r
     - \mathbf{a}_r \cdot \mathbf{c}` and :math:`w_r = \mathbf{a}_r \cdot
     \dot{\mathbf{c}}`; also :math:`0 \leq \beta \leq \omega_i`. Empty when
-    ``lo > hi``.
+    ``lo > hi``. The rows are linear in :math:`\omega_i`, so the lower end is the largest of lines,
+    and its slope that of the row attaining it (0 where it is :math:`\beta \geq 0`).
+
+    Returns:
+        ``(lo, hi, slope)``.
     """
     lo = 0.0
+    slope = 0.0
     hi = omega
     for r in range(nv):
         br, u, w = stance_row(rows, r, cx, cy, vx, vy)
         if br > 0.0:
             hi = min(hi, (u * omega - w) / br)
         elif br < 0.0:
-            lo = max(lo, (u * omega - w) / br)
+            value = (u * omega - w) / br
+            if value > lo:
+                lo = value
+                slope = u / br
         elif u * omega < w:
             lo = max(lo, 2.0 * omega + 1.0)  # a row with no beta term, violated: empty
+    return lo, hi, slope
+
+
+@jit(inline="always")
+def beta_range(rows, nv, cx, cy, vx, vy, omega) -> tuple[float, float]:
+    r"""Range ``(lo, hi)`` of :math:`\beta = \alpha \omega_i` allowed by the stance rows at
+    :math:`\omega_i` [s^-1] (:func:`beta_range_slope` without the slope); empty when ``lo > hi``."""
+    lo, hi, _ = beta_range_slope(rows, nv, cx, cy, vx, vy, omega)
     return lo, hi
 
 
@@ -180,6 +197,7 @@ __all__ = [
     "OneStepState",
     "alpha_rows",
     "beta_range",
+    "beta_range_slope",
     "prepare_rows",
     "scratch",
     "stance_row",

@@ -19,8 +19,8 @@ sequential quadratic programming method from the cost-optimal profile, so it fin
 (on the tests' problems, the optimum of a multi-start IPOPT, :mod:`vhip.stepping.reference`).
 
 Each iteration solves the quadratic model (Powell-damped BFGS, started at the cost's exact
-Hessian) with the two constraints linearised (:math:`\nabla h` exact, :math:`\nabla t_{sw}` by
-central differences) and the bounds, by the dual active-set method
+Hessian) with the two constraints linearised (:math:`\nabla h` and :math:`\nabla t_{sw}` exact,
+:func:`vhip.stepping.timing.switch_time_gradient`) and the bounds, by the dual active-set method
 (:func:`vhip.solvers.dense_qp.dual_qp`), or, when the bounds cannot meet the linearised rows, as
 an elastic problem by the primal one (:func:`vhip.solvers.dense_qp.primal_qp`); then it takes a
 backtracking step on an :math:`\ell_1` merit function. The result is checked, not trusted: h is
@@ -42,16 +42,17 @@ from ..problem.boundedness import (
     phi_from_lambdas_into,
     stiffness_variation_cost,
 )
-from ..solvers.dense_qp import dual_qp, primal_qp
-from .core import beta_range
-from .timing import root_between, switch_range, switch_time
+from ..solvers.box_qp import box_dual_qp
+from ..solvers.dense_qp import dot, primal_qp
+from .core import beta_range, beta_range_slope
+from .timing import root_between, switch_range, switch_time, switch_time_gradient
 
 SQP_ITERATIONS = 30
 """Most SQP iterations before giving up (the caller then falls back)."""
 
 SQP_TOLERANCE = 1e-7
-"""Stop when the step's largest stiffness change is below this [s^-2] (the central differences of
-:math:`t_{sw}` resolve steps to about 1e-8) and the constraints hold to 1e-12 s."""
+"""Stop when the step's largest stiffness change is below this [s^-2] and the constraints hold to
+1e-12 s."""
 
 TIME_SLACK = 1e-9
 """The SQP aims at :math:`t_{sw} \\geq T +` this [s], so that restoring h exactly keeps :math:`T`."""
@@ -64,12 +65,20 @@ ELASTIC_PRICE = 10.0
 costs this times the merit function's penalty per unit, and at least 1e6 [s^-4 per s] (then a
 shorter step towards feasibility; the penalty itself is then raised to at least 1e3)."""
 
-NEAR_FEASIBLE = 1e-9
-"""An iterate whose constraints hold to this (h [s]; the swing time with half of :data:`TIME_SLACK`
-to spare) is kept as the answer should the SQP not converge; h is then restored exactly."""
+SMOOTHING_STEP = 1e-5
+"""Relative step of the central differences of :math:`t_{sw}` once the SQP stalls on one of its kinks
+(the exact gradient is used until then)."""
 
-FD_STEP = 1e-6
-"""Relative step of the central differences of :math:`t_{sw}` in each stiffness."""
+SHORT_STEP = 1.0 / 16.0
+"""A line search step this short or shorter counts as a stall..."""
+
+SHORT_STEPS = 2
+"""...and this many of them switch the SQP to the differences of :data:`SMOOTHING_STEP`."""
+
+NEAR_FEASIBLE = 1e-7
+"""An iterate whose constraints hold to this (h [s]; the swing time with half of :data:`TIME_SLACK`
+to spare) is kept as the answer should the SQP not converge; h is then restored exactly and every
+requirement checked (an SQP near a kink of :math:`t_{sw}` can end 1e-9 to 1e-7 s short of h = 0)."""
 
 
 @jit
@@ -116,11 +125,12 @@ def _subproblem(B, gc, gh, gt, delta, u, low, high, h_rhs, t_rhs, om_lo, om_hi, 
     """The SQP's quadratic subproblem in the step ``d`` of the free stiffnesses: h linearised
     (equality), the swing time and the omega_i range (inequalities), the stiffness bounds.
 
-    ``price`` 0: as it is, by the dual method (:func:`vhip.solvers.dense_qp.dual_qp`), which fails
-    when the bounds cannot meet the linearised rows. ``price`` > 0: elastic, the h and swing-time
-    rows may be missed at that price per unit (three slack variables), so that the step 0 is
-    feasible and the primal method (:func:`vhip.solvers.dense_qp.primal_qp`) always has a solution.
-    ``mult`` gets the multipliers of the four rows.
+    ``price`` 0: as it is, by the dual method with the bounds apart
+    (:func:`vhip.solvers.box_qp.box_dual_qp`), which fails when the bounds cannot meet the
+    linearised rows. ``price`` > 0: elastic, the h and swing-time rows may be missed at that price
+    per unit (three slack variables), so that the step 0 is feasible and the primal method
+    (:func:`vhip.solvers.dense_qp.primal_qp`) always has a solution. ``mult`` gets the multipliers
+    of the four rows.
     """
     n = u.shape[0]
     free = np.empty(n, np.int64)
@@ -131,11 +141,13 @@ def _subproblem(B, gc, gh, gt, delta, u, low, high, h_rhs, t_rhs, om_lo, om_hi, 
             nf += 1
     ns = 3 if price > 0.0 else 0  # slacks: h above, h below, swing time
     nv = nf + ns
-    m = 4 + 2 * nf + ns
+    m = 4 if ns == 0 else 4 + 2 * nf + ns  # the elastic form has its bounds as rows
     C = np.zeros((m, nv))
     b = np.zeros(m)
-    Bf = np.zeros((nv, nv))
+    Bf = np.empty((nv, nv))
     gf = np.zeros(nv)
+    lower = np.empty(nf)
+    upper = np.empty(nf)
     for a in range(nf):
         r = free[a]
         gf[a] = gc[r]
@@ -145,24 +157,31 @@ def _subproblem(B, gc, gh, gt, delta, u, low, high, h_rhs, t_rhs, om_lo, om_hi, 
         C[1, a] = gt[r]
         C[2, a] = delta[r]
         C[3, a] = -delta[r]
-        C[4 + 2 * a, a] = 1.0
-        C[5 + 2 * a, a] = -1.0
-        b[4 + 2 * a] = min(low[r] - u[r], 0.0)
-        b[5 + 2 * a] = min(u[r] - high[r], 0.0)
+        lower[a] = min(low[r] - u[r], 0.0)
+        upper[a] = max(high[r] - u[r], 0.0)
     b[0] = h_rhs
     b[1] = t_rhs
     b[2] = min(om_lo, 0.0)
     b[3] = min(-om_hi, 0.0)
     x = np.zeros(nv)
-    mu = np.empty(m)
     if ns == 0:
-        if not dual_qp(Bf, gf, C, b, 1, x, mu) or np.max(np.abs(mu)) > MULTIPLIER_CAP:
+        mu = np.empty(4 + 2 * nf)
+        if not box_dual_qp(Bf, gf, C, b, 1, lower, upper, x, mu) or np.max(np.abs(mu)) > MULTIPLIER_CAP:
             return False  # (multipliers that large: nearly dependent active rows)
     else:
+        mu = np.empty(m)
+        for a in range(nf):
+            C[4 + 2 * a, a] = 1.0
+            C[5 + 2 * a, a] = -1.0
+            b[4 + 2 * a] = lower[a]
+            b[5 + 2 * a] = -upper[a]
         C[0, nf] = 1.0
         C[0, nf + 1] = -1.0
         C[1, nf + 2] = 1.0
         for k in range(ns):
+            for c in range(nv):
+                Bf[nf + k, c] = 0.0
+                Bf[c, nf + k] = 0.0
             Bf[nf + k, nf + k] = 1e-6 * price
             gf[nf + k] = price
             C[4 + 2 * nf + k, nf + k] = 1.0  # slack >= 0
@@ -181,38 +200,91 @@ def _subproblem(B, gc, gh, gt, delta, u, low, high, h_rhs, t_rhs, om_lo, om_hi, 
 
 
 @jit
-def _gradients(u, t0, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt) -> None:
-    r"""Gradients in the stiffnesses of the cost (exact), of h (exact) and of :math:`t_{sw}` (central
-    differences, :data:`FD_STEP`; one-sided where the other side leaves the :math:`\omega_i` at which
-    the stance rows allow a switch, 0 where both do; ``t0`` is the step time at ``u``); a fixed
-    stiffness has none."""
+def _gradients(u, smooth, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt) -> None:
+    r"""Gradients in the stiffnesses of the cost and of h (exact) and of :math:`t_{sw}` at the latest
+    switch; a fixed stiffness has none.
+
+    :math:`t_{sw}`'s is exact (:func:`vhip.stepping.timing.switch_time_gradient`, with that switch's
+    slope in :math:`\omega_i`) unless ``smooth``: then central differences of step
+    :data:`SMOOTHING_STEP` (one-sided where the other side leaves the :math:`\omega_i` at which the
+    stance rows allow a switch, 0 where both do). :math:`t_{sw}` has kinks (where the switch crosses
+    a grid point, or the stance row that sets the latest switch changes), and an optimum can sit on
+    one: there the differences average the two sides, on which the SQP settles, where the exact
+    one-sided gradients make it zigzag.
+    """
     n = delta.shape[0]
-    for r in range(n):
-        if low[r] >= high[r]:
-            gt[r] = 0.0
-            continue
-        step = FD_STEP * max(abs(u[r]), 1.0)
-        keep = u[r]
-        u[r] = keep + step
-        t_plus = _late_time(u, delta, s, rows, nv, st, phi)
-        u[r] = keep - step
-        t_minus = _late_time(u, delta, s, rows, nv, st, phi)
-        u[r] = keep
-        if math.isfinite(t_plus) and math.isfinite(t_minus):
-            gt[r] = (t_plus - t_minus) / (2.0 * step)
-        elif math.isfinite(t_plus) and math.isfinite(t0):
-            gt[r] = (t_plus - t0) / step
-        elif math.isfinite(t_minus) and math.isfinite(t0):
-            gt[r] = (t0 - t_minus) / step
-        else:
-            gt[r] = 0.0
+    if smooth:
+        t0 = _late_time(u, delta, s, rows, nv, st, phi)
+        for r in range(n):
+            if low[r] >= high[r]:
+                gt[r] = 0.0
+                continue
+            step = SMOOTHING_STEP * max(abs(u[r]), 1.0)
+            keep = u[r]
+            u[r] = keep + step
+            t_plus = _late_time(u, delta, s, rows, nv, st, phi)
+            u[r] = keep - step
+            t_minus = _late_time(u, delta, s, rows, nv, st, phi)
+            u[r] = keep
+            if math.isfinite(t_plus) and math.isfinite(t_minus):
+                gt[r] = (t_plus - t_minus) / (2.0 * step)
+            elif math.isfinite(t_plus) and math.isfinite(t0):
+                gt[r] = (t_plus - t0) / step
+            elif math.isfinite(t_minus) and math.isfinite(t0):
+                gt[r] = (t0 - t_minus) / step
+            else:
+                gt[r] = 0.0
     phi_from_lambdas_into(u, delta, phi)
+    if not smooth:
+        for r in range(n):
+            gt[r] = 0.0
+        if phi[n] > 0.0:
+            omega = math.sqrt(phi[n])
+            b_lo, b_hi, slope = beta_range_slope(rows, nv, st[0], st[1], st[2], st[3], omega)
+            if b_lo <= b_hi:
+                switch_time_gradient(phi, s, delta, b_lo, slope / (2.0 * omega), gt)
     _cost_gradient(u, gc)
     _h_gradient(phi, delta, zg, zdg, gh)
     for r in range(n):
         if low[r] >= high[r]:
             gh[r] = 0.0
             gc[r] = 0.0
+            gt[r] = 0.0
+
+
+@jit
+def _newton_feasibility(u, low, high, delta, s, rows, nv, st, zg, zdg, target, om_lo, om_hi, phi) -> None:
+    r"""Newton steps on :math:`h = 0` and :math:`t_{sw} = ` ``target`` (the smallest change of the free
+    stiffnesses, clipped to their bounds), kept while they reduce the violation: a near-feasible
+    iterate of a stalled SQP has h up to :data:`NEAR_FEASIBLE`, and restoring that alone along a
+    segment to an extreme profile can cost a few 1e-9 s of swing time."""
+    n = delta.shape[0]
+    gc = np.empty(n)
+    gh = np.empty(n)
+    gt = np.empty(n)
+    trial = np.empty(n)
+    _, viol, h, t = _merit(u, delta, s, rows, nv, st, zg, zdg, target, om_lo, om_hi, phi)
+    for _ in range(4):
+        if viol <= 1e-13:
+            return
+        _gradients(u, False, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt)
+        a11 = dot(gh, gh)
+        a12 = dot(gh, gt)
+        a22 = dot(gt, gt)
+        det = a11 * a22 - a12 * a12
+        if not det > 1e-14 * a11 * a22:
+            return
+        rt = max(target - t, 0.0)  # (a swing time above the target needs no change)
+        y1 = (a22 * -h - a12 * rt) / det
+        y2 = (a11 * rt - a12 * -h) / det
+        for r in range(n):
+            trial[r] = min(max(u[r] + y1 * gh[r] + y2 * gt[r], low[r]), high[r])
+        _, v2, h2, t2 = _merit(trial, delta, s, rows, nv, st, zg, zdg, target, om_lo, om_hi, phi)
+        if not (math.isfinite(t2) and v2 < viol):
+            return
+        for r in range(n):
+            u[r] = trial[r]
+        viol, h, t = v2, h2, t2
 
 
 @jit
@@ -279,7 +351,9 @@ def cheapest_late_profile(
     best_cost = math.inf
     iterations = 0
     converged = False
-    _gradients(u, t, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt)
+    smooth = False  # exact gradients until the SQP stalls (a kink of t_sw), then differences
+    short_steps = 0
+    _gradients(u, smooth, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt)
     for it in range(SQP_ITERATIONS):
         iterations = it + 1
         if not (math.isfinite(t) and np.all(np.isfinite(gt))):
@@ -310,7 +384,7 @@ def cheapest_late_profile(
             rho = max(rho, 2.0 * max(abs(mult[0]), abs(mult[1]), abs(mult[2]), abs(mult[3])))
         else:
             rho = max(rho, 1e3)
-        slope = np.dot(gc, d) - rho * viol
+        slope = dot(gc, d) - rho * viol
         phi_now = cost + rho * viol
         alpha = 1.0
         accepted = False
@@ -323,19 +397,29 @@ def cheapest_late_profile(
                 break
             alpha *= 0.5
         if not accepted:
-            break
-        # damped BFGS update of the Lagrangian's Hessian
+            if smooth:
+                break
+            smooth = True  # the exact gradients lead nowhere: smooth them, and start the model again
+            B[:, :] = H0
+            _gradients(u, smooth, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt)
+            continue
+        switch = False
+        if alpha <= SHORT_STEP and not smooth:
+            short_steps += 1
+            switch = short_steps >= SHORT_STEPS  # zigzagging on a kink
+        # damped BFGS update of the Lagrangian's Hessian (none where the gradients change kind)
         sv = trial - u
         old_gl = gc - mult[0] * gh - mult[1] * gt
-        _gradients(trial, t2, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt)
+        smooth = smooth or switch
+        _gradients(trial, smooth, low, high, delta, s, rows, nv, st, zg, zdg, phi, gc, gh, gt)
         yv = gc - mult[0] * gh - mult[1] * gt - old_gl
         bs = B @ sv
-        sbs = np.dot(sv, bs)
-        sy = np.dot(sv, yv)
-        if sbs > 1e-300:
+        sbs = dot(sv, bs)
+        sy = dot(sv, yv)
+        if sbs > 1e-300 and not switch:
             theta = 1.0 if sy >= 0.2 * sbs else 0.8 * sbs / (sbs - sy)
             rv = theta * yv + (1.0 - theta) * bs
-            sr = np.dot(sv, rv)
+            sr = dot(sv, rv)
             if sr > 1e-300:
                 for i in range(n):
                     for k in range(n):
@@ -352,6 +436,7 @@ def cheapest_late_profile(
             return False, 0.0, iterations
         for r in range(n):
             u[r] = best[r]
+        _newton_feasibility(u, low, high, delta, s, rows, nv, st, zg, zdg, target, om_lo, om_hi, phi)
     # restore h exactly at this omega_i, then check every requirement
     phi_from_lambdas_into(u, delta, phi)
     omega = math.sqrt(phi[n])
@@ -376,4 +461,12 @@ def cheapest_late_profile(
     return True, b_lo, iterations
 
 
-__all__ = ["FD_STEP", "SQP_ITERATIONS", "SQP_TOLERANCE", "TIME_SLACK", "cheapest_late_profile"]
+__all__ = [
+    "SHORT_STEP",
+    "SHORT_STEPS",
+    "SMOOTHING_STEP",
+    "SQP_ITERATIONS",
+    "SQP_TOLERANCE",
+    "TIME_SLACK",
+    "cheapest_late_profile",
+]

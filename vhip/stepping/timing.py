@@ -73,6 +73,67 @@ def switch_time(phi, s, beta: float) -> tuple[float, float]:
     return total, s_sw
 
 
+@jit
+def switch_time_gradient(phi, s, delta, beta: float, dbeta_dphi_n: float, grad) -> float:
+    r"""Step time :math:`t_{sw}` [s] (:func:`switch_time`) and its gradient in the stiffnesses into
+    ``grad`` [s^3].
+
+    With :math:`\varphi_j = \sum_{r < j} \lambda_r \Delta_r` (:math:`\Delta_r = s_{r+1}^2 - s_r^2`)
+    and :math:`\beta` a function of :math:`\varphi_N = \omega_i^2` (slope ``dbeta_dphi_n``
+    [s], as the latest switch the stance rows allow is), differentiating :math:`t_{sw} =
+    \int_{s_{sw}}^1 \varphi^{-1/2} ds` with :math:`\varphi(s_{sw}) = \beta^2` gives
+
+    .. math::
+
+        \frac{\partial t_{sw}}{\partial \lambda_r} = -\frac12 \int_{s_{sw}}^1 \varphi^{-3/2}
+        \frac{\partial \varphi}{\partial \lambda_r} ds + \frac{1}{2 \beta \lambda_m s_{sw}}
+        \frac{\partial \varphi}{\partial \lambda_r}(s_{sw}) - \frac{\Delta_r}{\lambda_m s_{sw}}
+        \frac{d\beta}{d\varphi_N},
+
+    with :math:`\partial \varphi / \partial \lambda_r = \Delta_r` on the segments above r and
+    :math:`s^2 - s_r^2` on segment r. On a piece :math:`[s_a, s_b]` of one segment (its constant
+    :math:`c = \varphi - \lambda s^2`), :math:`A = -\frac12 \int \varphi^{-3/2} ds = -(s_b^2 -
+    s_a^2) / (2 \sqrt{\varphi_a \varphi_b} (s_a \sqrt{\varphi_b} + s_b \sqrt{\varphi_a}))` and
+    :math:`-\frac12 \int \varphi^{-3/2} (s^2 - s_j^2) ds = -(T + 2 \varphi_j A) / (2 \lambda)`,
+    :math:`T` the piece's time (53). Zero gradient where there is no step (:math:`\beta \leq 0`) or
+    an immediate one.
+    """
+    n = phi.shape[0] - 1
+    for r in range(n):
+        grad[r] = 0.0
+    if not beta > 0.0:
+        return math.inf
+    b2 = beta * beta
+    if b2 >= phi[n]:
+        return 0.0
+    total = 0.0
+    above = 0.0  # sum of A over the segments above the current one
+    m = n - 1
+    while m > 0 and phi[m] > b2:
+        lam = (phi[m + 1] - phi[m]) / delta[m]
+        seg = segment_time(phi[m], phi[m + 1], s[m], s[m + 1], lam)
+        total += seg
+        top, bottom = math.sqrt(phi[m + 1]), math.sqrt(phi[m])
+        a_m = -delta[m] / (2.0 * top * bottom * (s[m] * top + s[m + 1] * bottom))
+        grad[m] = delta[m] * above - (seg + 2.0 * phi[m] * a_m) / (2.0 * lam)
+        above += a_m
+        m -= 1
+    lam = (phi[m + 1] - phi[m]) / delta[m]
+    s_sw = math.sqrt(s[m] * s[m] + (b2 - phi[m]) / lam)
+    seg = segment_time(b2, phi[m + 1], s_sw, s[m + 1], lam)
+    total += seg
+    top = math.sqrt(phi[m + 1])
+    a_m = -(s[m + 1] * s[m + 1] - s_sw * s_sw) / (2.0 * top * beta * (s_sw * top + s[m + 1] * beta))
+    edge = 1.0 / (2.0 * beta * lam * s_sw)  # per unit of d phi(s_sw)
+    grad[m] = delta[m] * above - (seg + 2.0 * phi[m] * a_m) / (2.0 * lam) + (s_sw * s_sw - s[m] * s[m]) * edge
+    for r in range(m):
+        grad[r] = delta[r] * (above + a_m + edge)
+    through_beta = -dbeta_dphi_n / (lam * s_sw)
+    for r in range(n):
+        grad[r] += delta[r] * through_beta
+    return total
+
+
 # Latest step: the 1-D search of the minimum-swing-time verdict -------------------------------------
 
 SCAN_POINTS = 24
