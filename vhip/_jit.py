@@ -128,6 +128,19 @@ def jit(func: F | None = None, **options: Any) -> Any:
     return compiled
 
 
+def jit_leaf(func: F) -> F:
+    """:func:`jit` for a kernel that creates no array: its array arguments are borrowed without
+    reference counting.
+
+    Numba counts references to a compiled function's array arguments on every call: two atomic
+    updates per array, which in the search loops (a root of a few profile evaluations, called
+    thousands of times per plan) cost a third of the time. A function without numba's runtime
+    (``_nrt=False``) skips them; it cannot allocate (numba refuses to compile one that does), and
+    the caller keeps its arrays alive for the call anyway.
+    """
+    return jit(func, _nrt=False)
+
+
 def cache_dir() -> str:
     """Where the compile cache lives (or ``"disabled"``)."""
     from numba import config
@@ -309,4 +322,4 @@ def _purge_stale_cache(modules: tuple[str, ...]) -> None:
                 pass
 
 
-__all__ = ["cache_dir", "ensure_compiled", "jit", "precompile", "warmup"]
+__all__ = ["cache_dir", "ensure_compiled", "jit", "jit_leaf", "precompile", "warmup"]

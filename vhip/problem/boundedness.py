@@ -40,7 +40,7 @@ from functools import lru_cache
 import numpy as np
 from numpy.typing import NDArray
 
-from .._jit import jit, warmup
+from .._jit import jit, jit_leaf, warmup
 
 MAX_NB_STEPS = 1000
 """Largest grid size N accepted: solve time grows with N (about 40 us at N = 100 and
@@ -105,7 +105,7 @@ def boundedness_residual_scaled(
     return boundedness_integral(phi, delta) - zbar_over_g * math.sqrt(phi[delta.shape[0]]) - zbar_deriv_over_g
 
 
-@jit
+@jit_leaf
 def boundedness_residual(
     phi: NDArray[np.float64], delta: NDArray[np.float64], zbar: float, zbar_deriv: float, gravity: float
 ) -> float:
@@ -185,7 +185,7 @@ def phi_from_lambdas(lambdas: NDArray[np.float64], delta: NDArray[np.float64]) -
     return out
 
 
-@jit
+@jit_leaf
 def stiffness_variation_cost(phi: NDArray[np.float64], delta: NDArray[np.float64]) -> float:
     r"""Cost (32): :math:`\sum_{j=1}^{N-1} (\lambda_j - \lambda_{j-1})^2` [s^-4]."""
     total = 0.0

@@ -27,7 +27,7 @@ import math
 
 import numpy as np
 
-from .._jit import jit, warmup
+from .._jit import jit, jit_leaf, warmup
 from ..model.pendulum import vertical_step
 
 
@@ -39,7 +39,7 @@ def segment_duration(phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, j: int
     return math.log(ratio) / root
 
 
-@jit
+@jit_leaf
 def switch_times_into(phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, out: np.ndarray) -> None:
     """``out[k]`` = time [s] of :math:`s = s_{N-k}` (N values, ``out[0] = 0``), Eq. (53)."""
     n = lambdas.shape[0]
@@ -48,7 +48,7 @@ def switch_times_into(phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, out: 
         out[k] = out[k - 1] + segment_duration(phi, lambdas, s, n - k)
 
 
-@jit
+@jit_leaf
 def mean_stiffness(phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, start: float, end: float) -> float:
     r"""Mean stiffness [s^-2] of a plan over the times ``[start, end]`` [s] from its start.
 
@@ -76,7 +76,7 @@ def mean_stiffness(phi: np.ndarray, lambdas: np.ndarray, s: np.ndarray, start: f
     return lambdas[0]
 
 
-@jit
+@jit_leaf
 def segment_height_range(
     zbar: float, zbar_deriv: float, lambda_: float, gravity: float, duration: float
 ) -> tuple[float, float, float, float]:
@@ -121,7 +121,7 @@ def _quartic(a, b, c, d, x) -> tuple[float, float]:
     return ((a * x + b) * x * x + c) * x - d, (4.0 * a * x + 3.0 * b) * x * x + c
 
 
-@jit
+@jit_leaf
 def _bisect_root(a, b, c, d, lo, hi, derivative) -> float:
     """Root in [lo, hi] of the quartic (or of its derivative), which changes sign there (bisection)."""
     f_lo = _quartic(a, b, c, d, lo)[1 if derivative else 0]

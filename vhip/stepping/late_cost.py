@@ -35,7 +35,7 @@ import math
 
 import numpy as np
 
-from .._jit import jit
+from .._jit import jit, jit_leaf
 from ..problem.boundedness import (
     boundedness_derivatives,
     boundedness_residual_scaled,
@@ -81,7 +81,7 @@ to spare) is kept as the answer should the SQP not converge; h is then restored 
 requirement checked (an SQP near a kink of :math:`t_{sw}` can end 1e-9 to 1e-7 s short of h = 0)."""
 
 
-@jit
+@jit_leaf
 def _late_time(u, delta, s, rows, nv, st, phi) -> float:
     """Step time [s] of the stiffnesses ``u`` at the latest switch the stance rows allow (-inf: none)."""
     phi_from_lambdas_into(u, delta, phi)
@@ -109,7 +109,7 @@ def _h_gradient(phi, delta, zg, zdg, grad) -> None:
         grad[r] = delta[r] * acc
 
 
-@jit
+@jit_leaf
 def _cost_gradient(u, grad) -> None:
     n = u.shape[0]
     for r in range(n):
@@ -287,7 +287,7 @@ def _newton_feasibility(u, low, high, delta, s, rows, nv, st, zg, zdg, target, o
         viol, h, t = v2, h2, t2
 
 
-@jit
+@jit_leaf
 def _merit(u, delta, s, rows, nv, st, zg, zdg, target, om_lo, om_hi, phi):
     """``(cost, violation, h, t_sw)`` of the stiffnesses ``u``: the parts of the l1 merit function."""
     n = delta.shape[0]

@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .._jit import jit, warmup
+from .._jit import jit, jit_leaf, warmup
 from ..model.roots import illinois_update, secant_point
 from ..problem.boundedness import boundedness_residual_scaled
 from ..problem.polytope import extreme_points, fill_rows, linear_status
@@ -43,7 +43,7 @@ def segment_time(phi_lo: float, phi_hi: float, s_lo: float, s_hi: float, lam: fl
     return math.log((math.sqrt(phi_hi) + w * s_hi) / (math.sqrt(phi_lo) + w * s_lo)) / w
 
 
-@jit
+@jit_leaf
 def switch_time(phi, s, beta: float) -> tuple[float, float]:
     r"""Step time :math:`t_{sw}` [s] and switch parameter :math:`s_{sw}` of a profile (module docstring).
 
@@ -73,7 +73,7 @@ def switch_time(phi, s, beta: float) -> tuple[float, float]:
     return total, s_sw
 
 
-@jit
+@jit_leaf
 def switch_time_gradient(phi, s, delta, beta: float, dbeta_dphi_n: float, grad) -> float:
     r"""Step time :math:`t_{sw}` [s] (:func:`switch_time`) and its gradient in the stiffnesses into
     ``grad`` [s^3].
@@ -154,7 +154,7 @@ ROOT_TOLERANCE = 1e-13
 _CGOLD = (3.0 - math.sqrt(5.0)) / 2.0  # golden-section step of Brent's method
 
 
-@jit
+@jit_leaf
 def _split_profile(lo, hi, a, b, p, top, stiff, phi):
     """Profile with phi_{a+1} = p, rows a+1..b-1 at their lower bounds, row b free up to phi_{b+1} = top.
 
@@ -191,7 +191,7 @@ def _residual(phi, delta, zg, zdg, target):
     return boundedness_residual_scaled(phi, delta, zg, zdg) - target
 
 
-@jit
+@jit_leaf
 def _family_profile(lo, hi, a, b, x, rest, family, phi):
     """Profile whose increments are at bounds except rows a (= x) and b (= rest - x), a < b.
 
@@ -213,7 +213,7 @@ def _family_profile(lo, hi, a, b, x, rest, family, phi):
         phi[r + 1] = acc
 
 
-@jit
+@jit_leaf
 def _family_root(lo, hi, a, b, family, s, delta, zg, zdg, target, phi):
     """Profile of a family with h = ``target`` (exact root: h decreases along it); False if none."""
     n = lo.shape[0] - 1
@@ -249,7 +249,7 @@ def _family_root(lo, hi, a, b, family, s, delta, zg, zdg, target, phi):
     return True
 
 
-@jit
+@jit_leaf
 def _bottom_profile(lo, hi, a, stiff, u, phi):
     """Rows 1..a: the lowest ``u`` (fractional) at their lower bounds, the others at their upper bounds,
     capped by the stiff profile ``stiff`` (which ends at phi_{a+1}); ``phi`` above a + 1 is ``stiff``."""
@@ -264,7 +264,7 @@ def _bottom_profile(lo, hi, a, stiff, u, phi):
         acc = phi[r + 1]
 
 
-@jit
+@jit_leaf
 def _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi):
     """Soften the stiff profile from its lowest segments up until h = ``target``.
 
@@ -294,7 +294,7 @@ def _soften_bottom(lo, hi, a, stiff, delta, zg, zdg, target, phi):
     _bottom_profile(lo, hi, a, stiff, u_hi, phi)
 
 
-@jit
+@jit_leaf
 def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff, stop_at):
     r"""Latest step time at a fixed :math:`\omega_i` (rows ``lo``/``hi`` with row N fixed) and :math:`\beta`.
 
@@ -397,7 +397,7 @@ def latest_at(lo, hi, s, delta, zg, zdg, target, beta, phi, best, soft, stiff, s
     return best_t
 
 
-@jit
+@jit_leaf
 def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
     """Point of the segment [phi_a, phi_b] (phi_b >= phi_a) where h = ``target``, or the closer end.
 
@@ -428,7 +428,7 @@ def root_between(phi_a, phi_b, delta, zg, zdg, target, out) -> float:
     return f
 
 
-@jit
+@jit_leaf
 def _at_beta(beta, dh, g, h_soft, h_stiff, lo, hi, s, delta, zg, zdg, phi_min, phi_max, work, stop_at):
     """Latest step at fixed omega_i and beta (profile in ``work[3]``), or -1 if h cannot reach its target.
 
@@ -476,7 +476,7 @@ def switch_interval(b_lo, b_hi, dh, g, h_soft, h_stiff) -> tuple[float, float]:
     return b_lo, b_hi
 
 
-@jit
+@jit_leaf
 def stance_switch_range(omega, rows, nv, st, limits, grid, lo, hi) -> tuple[bool, float, float]:
     r"""The rows at a fixed :math:`\omega_i` (into ``lo``, ``hi``) and the range of :math:`\beta` the
     stance rows allow: ``(ok, b_lo, b_hi)``, ``ok`` False when the rows or the range are empty."""
@@ -491,7 +491,7 @@ def stance_switch_range(omega, rows, nv, st, limits, grid, lo, hi) -> tuple[bool
     return b_lo <= b_hi, b_lo, b_hi
 
 
-@jit
+@jit_leaf
 def switch_range(omega, rows, nv, st, limits, grid, lo, hi, work) -> tuple[bool, float, float, float, float]:
     r"""The rows at a fixed :math:`\omega_i` (into ``lo``, ``hi``) and the switch values with a profile.
 
@@ -513,7 +513,7 @@ def switch_range(omega, rows, nv, st, limits, grid, lo, hi, work) -> tuple[bool,
     return b_lo <= b_hi, b_lo, b_hi, h_soft, h_stiff
 
 
-@jit
+@jit_leaf
 def latest_at_omega(omega, rows, nv, st, limits, grid, lo, hi, work, best, stop_at):
     r"""Latest step time [s] at a fixed :math:`\omega_i`, its :math:`\beta`, and the profile in ``best``.
 
@@ -611,7 +611,7 @@ def _brent_accept(u, fu, a, b, x, w, v, fx, fw, fv):
     return a, b, x, w, v, fx, fw, fv
 
 
-@jit
+@jit_leaf
 def _omega_value(pattern, u, rows, nv, st, limits, grid, lo, hi, work, cand, pat, ab, share, stop_at):
     r"""Latest step at :math:`\omega_i = u` (``pattern`` False), or the step time of the bound
     pattern ``pat`` / ``ab`` there with :math:`\beta` at ``share`` of its range (True);
@@ -629,7 +629,7 @@ def _omega_value(pattern, u, rows, nv, st, limits, grid, lo, hi, work, cand, pat
     return t, beta
 
 
-@jit
+@jit_leaf
 def _brent_omega(
     pattern, a, b, x, fx, rows, nv, st, limits, grid, lo, hi, work, cand, pat, ab, share, best, found, stop_at
 ):
@@ -727,7 +727,7 @@ def latest_step(rows, nv, st, limits, grid, w_lo, w_hi, best, stop_at):
     return best_t, best_w, best_b
 
 
-@jit
+@jit_leaf
 def _best_other_maximum(ts, k_best) -> int:
     """Index of the highest local maximum of the scan ``ts`` other than ``k_best`` (-1: none left)."""
     k_next = -1
@@ -757,7 +757,7 @@ WARM_INWARD = (0.05, 0.15, 0.3)
 omega_i (the previous cycle's, often at an end of the range that has moved)."""
 
 
-@jit
+@jit_leaf
 def _pattern_time(lo, hi, pat, a, b, s, delta, zg, zdg, target, beta, phi):
     """Step time of the profile whose increments are ``pat`` (0 lower, 1 upper bound) except rows a < b,
     which share the rest so that h = ``target`` (exact root); -1 when no such profile exists."""
@@ -789,7 +789,7 @@ def _pattern_time(lo, hi, pat, a, b, s, delta, zg, zdg, target, beta, phi):
     return t
 
 
-@jit
+@jit_leaf
 def _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi):
     n = lo.shape[0] - 1
     acc = 0.0
@@ -806,7 +806,7 @@ def _pattern_residual(lo, hi, pat, a, b, x, rest, delta, zg, zdg, target, phi):
     return _residual(phi, delta, zg, zdg, target)
 
 
-@jit
+@jit_leaf
 def _switch_bounds(omega, rows, nv, st, limits, grid, lo, hi, work) -> tuple[bool, float, float]:
     """:func:`switch_range`'s ``(ok, b_lo, b_hi)``; on flat ground the target of h is 0 for every beta,
     so the stance rows' range is enough (a pattern with no root of h says so itself), which saves the
@@ -817,7 +817,7 @@ def _switch_bounds(omega, rows, nv, st, limits, grid, lo, hi, work) -> tuple[boo
     return ok, b_lo, b_hi
 
 
-@jit
+@jit_leaf
 def _omega_setup(omega, rows, nv, st, limits, grid, lo, hi, work, share):
     """Rows at a fixed omega_i, beta at ``share`` of :func:`_switch_bounds` (0: its lowest value) and the
     h target; ``(ok, beta, target)``."""
@@ -828,7 +828,7 @@ def _omega_setup(omega, rows, nv, st, limits, grid, lo, hi, work, share):
     return True, beta, -st[6] * beta / limits.gravity
 
 
-@jit
+@jit_leaf
 def beta_share(omega, beta, rows, nv, st, limits, grid, lo, hi, work) -> float:
     r"""Where :math:`\beta` lies in :func:`_switch_bounds` at :math:`\omega_i`: 0 at its lowest, 1 at its
     highest (0 for a single point or no range)."""
@@ -838,7 +838,7 @@ def beta_share(omega, beta, rows, nv, st, limits, grid, lo, hi, work) -> float:
     return min(max((beta - b_lo) / (b_hi - b_lo), 0.0), 1.0)
 
 
-@jit
+@jit_leaf
 def _hill_climb(lo, hi, pat, ab, s, delta, zg, zdg, target, beta, phi, best):
     """Improve a pattern (``pat``, free rows ``ab``) by single flips and free-row moves; returns its time."""
     n = lo.shape[0] - 1
@@ -890,7 +890,7 @@ def _hill_climb(lo, hi, pat, ab, s, delta, zg, zdg, target, beta, phi, best):
     return cur
 
 
-@jit
+@jit_leaf
 def _pattern_of(phi, lo, hi, pat, ab):
     """Bound pattern closest to a profile: its two most interior rows are the free ones."""
     n = lo.shape[0] - 1
