@@ -27,14 +27,14 @@ import math
 
 import numpy as np
 
-from .._jit import jit, warmup
+from .._jit import jit, jit_leaf, warmup
 
 EMPTY_OMEGA_FACTOR = 2.0
 r"""An omega range made empty by a row with a zero factor and a positive right-hand side is
 returned as :math:`[2 \omega_{cap}, \omega_{cap}]`: the lower bound beyond the cap."""
 
 
-@jit
+@jit_leaf
 def height_above_surface(rx: float, ry: float, rz: float, nx: float, ny: float, nz: float) -> float:
     r"""Eq. (7): :math:`\bar{z} = (\mathbf{r} \cdot \mathbf{n}) / n_z` [m] (``r`` from the contact point).
 
@@ -43,7 +43,7 @@ def height_above_surface(rx: float, ry: float, rz: float, nx: float, ny: float, 
     return (rx * nx + ry * ny + rz * nz) / nz
 
 
-@jit
+@jit_leaf
 def friction_ratio(fx: float, fy: float, fz: float, nx: float, ny: float, nz: float) -> float:
     r"""Friction coefficient a contact force needs: :math:`\|\mathbf{f}_t\| / f_n` [-], ``inf`` when it pulls.
 
@@ -57,7 +57,7 @@ def friction_ratio(fx: float, fy: float, fz: float, nx: float, ny: float, nz: fl
     return math.sqrt(max(fx * fx + fy * fy + fz * fz - normal * normal, 0.0)) / normal
 
 
-@jit
+@jit_leaf
 def horizontal_axis(rx: float, ry: float, vx: float, vy: float, tolerance: float) -> tuple[float, float]:
     r"""Components (x, y) of :math:`\mathbf{e}_x` in the world frame.
 
@@ -78,19 +78,19 @@ def horizontal_axis(rx: float, ry: float, vx: float, vy: float, tolerance: float
     return 1.0, 0.0
 
 
-@jit
+@jit_leaf
 def to_frame(ex0: float, ex1: float, ux: float, uy: float) -> tuple[float, float]:
     r"""Coordinates :math:`(\mathbf{u} \cdot \mathbf{e}_x, \mathbf{u} \cdot \mathbf{e}_y)` of a vector."""
     return ux * ex0 + uy * ex1, -ux * ex1 + uy * ex0
 
 
-@jit
+@jit_leaf
 def from_frame(ex0: float, ex1: float, px: float, py: float) -> tuple[float, float]:
     r"""World components (x, y) of :math:`p_x \mathbf{e}_x + p_y \mathbf{e}_y`."""
     return px * ex0 - py * ex1, px * ex1 + py * ex0
 
 
-@jit
+@jit_leaf
 def lift_onto_plane(hx: float, hy: float, nx: float, ny: float, nz: float) -> float:
     r"""Height [m] that puts the horizontal offset :math:`(h_x, h_y)` from the contact point on its plane.
 
@@ -99,7 +99,7 @@ def lift_onto_plane(hx: float, hy: float, nx: float, ny: float, nz: float) -> fl
     return -(hx * nx + hy * ny) / nz
 
 
-@jit
+@jit_leaf
 def tighten_omega_range(
     factor: float, rhs: float, w_min: float, w_max: float, cap: float
 ) -> tuple[float, float]:
@@ -118,7 +118,7 @@ def tighten_omega_range(
     return w_min, w_max
 
 
-@jit
+@jit_leaf
 def omega_bounds(
     A: np.ndarray,
     b: np.ndarray,
@@ -163,7 +163,7 @@ def omega_bounds(
     return w_min, max(w_max, 0.0)
 
 
-@jit
+@jit_leaf
 def friction_omega_bounds(
     ax: float,
     ay: float,
@@ -226,7 +226,7 @@ def friction_omega_bounds(
     return w_min, w_max
 
 
-@jit
+@jit_leaf
 def strategy_omega_bounds(
     A: np.ndarray,
     b: np.ndarray,

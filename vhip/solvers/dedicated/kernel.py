@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from ..._jit import jit, warmup
+from ..._jit import jit, jit_leaf, warmup
 from ...model.roots import illinois_update, secant_point
 from ...problem.boundedness import (
     boundedness_derivatives,
@@ -400,7 +400,7 @@ def _activate_row(phi, act, order, clock, block_row, lo, hi, n):
         phi[n] = bound
 
 
-@jit
+@jit_leaf
 def active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws):
     """Active-set Newton-Lagrange iterations from ``phi`` (a point of the polytope), in place.
 
@@ -480,7 +480,7 @@ def active_set_newton(phi, grid, lo, hi, alpha, beta, act, max_iter, ws, iws):
     return Code.ITERATION_LIMIT.value, max_iter
 
 
-@jit
+@jit_leaf
 def _profile(p1, lam_rest, s, phi):
     r"""Profile with :math:`\varphi_1 = p_1` and the constant stiffness ``lam_rest`` on segments 1..N-1."""
     n = s.shape[0] - 1
@@ -490,7 +490,7 @@ def _profile(p1, lam_rest, s, phi):
         phi[j] = p1 + lam_rest * (s[j] * s[j] - s[1] * s[1])
 
 
-@jit
+@jit_leaf
 def _initial_point(delta, s, lo, hi, alpha, beta, phi, act, ws):
     """Starting point of the iterations, and its working set (the equality rows).
 
@@ -524,7 +524,7 @@ def _initial_point(delta, s, lo, hi, alpha, beta, phi, act, ws):
     _profile(p1, lam_rest, s, phi)
 
 
-@jit
+@jit_leaf
 def _warm_point(warm, lo, hi, phi):
     """Clip a warm start into the polytope row by row; False if its last row leaves the bounds."""
     n = lo.shape[0] - 1
@@ -536,7 +536,7 @@ def _warm_point(warm, lo, hi, phi):
     return lo[n] <= phi[n] <= hi[n]
 
 
-@jit
+@jit_leaf
 def _accept(phi, delta, lo, hi, alpha, beta, rows):
     """Whether ``phi`` satisfies every constraint to :data:`OPTIMAL_TOLERANCE`."""
     n = delta.shape[0]
@@ -546,7 +546,7 @@ def _accept(phi, delta, lo, hi, alpha, beta, rows):
     )
 
 
-@jit
+@jit_leaf
 def _finish(phi, delta, lambda_min, lambda_max, lambdas):
     r"""Fill the stiffnesses of ``phi``; return (cost (32), omega_i, lambda_i).
 
@@ -567,7 +567,7 @@ def workspace(n):
     return np.empty((_NB_WORK, n + 1)), np.empty((_NB_IWORK, n + 1), np.int64)
 
 
-@jit
+@jit_leaf
 def optimize_rows(grid, lo, hi, lambda_min, lambda_max, alpha, beta, warm, max_iter, phi, lambdas, ws, iws):
     """Optimise a problem whose exact verdict (:func:`check_rows`) said feasible.
 
