@@ -87,6 +87,48 @@ def test_box_dual_qp_meets_the_kkt_conditions_and_matches_the_general_form():
     assert active_bounds > 100  # the bounds do bind
 
 
+def _max_violation_lp(C, b, meq):
+    """The least largest violation of the rows over all x (0: feasible), by linear programming."""
+    from scipy.optimize import linprog
+
+    m, n = C.shape
+    A_ub = np.c_[-C[meq:], -np.ones(m - meq)] if m > meq else None
+    A_eq = np.c_[C[:meq], np.zeros((meq, 1))] if meq else None
+    res = linprog(np.r_[np.zeros(n), 1.0], A_ub=A_ub, b_ub=-b[meq:] if m > meq else None, A_eq=A_eq,
+                  b_eq=b[:meq] if meq else None, bounds=[(None, None)] * n + [(0.0, None)])  # fmt: skip
+    return res.fun
+
+
+def test_dual_methods_answer_infeasible_problems_with_false_never_a_wrong_point():
+    """Random rows, feasible or not (more rows than variables): True only with a point that meets
+    every row; False only where no point does (found by linear programming). The general method once
+    returned True with an equality missed by 0.04 after adding an (n+1)-th active constraint."""
+    rng = np.random.default_rng(5)
+    refused = solved = 0
+    for _ in range(300):
+        n = int(rng.integers(2, 6))
+        md = int(rng.integers(1, 4))
+        a = rng.normal(size=(n, n))
+        B, g = a @ a.T + 0.5 * np.eye(n), 3.0 * rng.normal(size=n)
+        C, b = rng.normal(size=(md, n)), rng.normal(size=md)
+        lower, upper = -rng.uniform(0.0, 1.0, n), rng.uniform(0.0, 1.0, n)
+        Cf, bf = np.vstack([C, np.eye(n), -np.eye(n)]), np.concatenate([b, lower, -upper])
+        least = _max_violation_lp(Cf, bf, 1)
+        for solve in ("general", "box"):
+            x, mu = np.zeros(n), np.empty(len(bf))
+            if solve == "general":
+                ok = dual_qp(B, g, Cf, bf, 1, x, mu)
+            else:
+                ok = box_dual_qp(B, g, C, b, 1, lower, upper, x, mu)
+            if ok:
+                _check_kkt(B, g, Cf, bf, 1, x, mu)
+                solved += 1
+            else:
+                assert least > 1e-9  # refused only what no point meets
+                refused += 1
+    assert solved > 100 and refused > 100
+
+
 def test_box_dual_qp_refuses_what_it_cannot_solve():
     x, mu = np.zeros(2), np.empty(1 + 4)
     C, b = np.array([[1.0, 1.0]]), np.array([3.0])  # x0 + x1 >= 3 with both at most 1

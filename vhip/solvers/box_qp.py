@@ -188,7 +188,8 @@ def box_dual_qp(B, g, C, b, meq, lower, upper, x, mult) -> bool:
                 xp = x[ip] - lower[ip] if cp > 0.0 else upper[ip] - x[ip]
             zn = sp * zp
             slack = -sp * xp
-            t2 = slack / zn if zn > 1e-14 * max(1.0, gpp) else math.inf
+            # (with n constraints active, p depends on them: z is rounding, and only a dual step is right)
+            t2 = slack / zn if q < n and zn > 1e-14 * max(1.0, gpp) else math.inf
             step = min(t1, t2)
             if step == math.inf:
                 return False  # the constraints cannot all hold
@@ -200,7 +201,7 @@ def box_dual_qp(B, g, C, b, meq, lower, upper, x, mult) -> bool:
             u[q] += step
             if step == t2:
                 diag = gpp - fwd_norm
-                if q >= n or not diag > 1e-14 * max(1.0, abs(gpp)):
+                if not diag > 1e-14 * max(1.0, abs(gpp)):
                     return False  # nearly dependent on the active constraints
                 L[q, q] = 1.0 / math.sqrt(diag)
                 for a in range(q + 1):

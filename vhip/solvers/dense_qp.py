@@ -201,7 +201,8 @@ def dual_qp(B, g, C, b, meq, x, mult) -> bool:
                     t1, k = u[a] / r[a], a
             zn = sp * row_dot(C, p, z)
             slack = sp * (b[p] - row_dot(C, p, x))
-            t2 = slack / zn if zn > 1e-14 * max(1.0, G[p, p]) else math.inf
+            # (with n constraints active, p depends on them: z is rounding, and only a dual step is right)
+            t2 = slack / zn if q < n and zn > 1e-14 * max(1.0, G[p, p]) else math.inf
             step = min(t1, t2)
             if step == math.inf:
                 return False  # the constraints cannot all hold
