@@ -75,7 +75,8 @@ def main() -> None:
     print(f"dual_qp (bounds as rows): {1e6 * np.median(general):.2f} us median")
     if box:
         print(
-            f"box_dual_qp (bounds apart): {1e6 * np.median(box):.2f} us median; same answer on {same} of {len(box)}"
+            f"box_dual_qp (bounds apart): {1e6 * np.median(box):.2f} us median; "
+            f"same answer on {same} of {len(box)}"
         )
 
 
