@@ -23,7 +23,7 @@ import math
 import numpy as np
 
 from .._jit import jit
-from .dense_qp import _cholesky, dual_step, spd_inverse
+from .dense_qp import _cholesky, spd_inverse
 
 
 @jit(inline="always")
@@ -190,9 +190,15 @@ def box_dual_qp(B, g, C, b, meq, lower, upper, x, mult) -> bool:
             slack = -sp * xp
             # (with n constraints active, p depends on them: z is rounding, and only a dual step is right)
             t2 = slack / zn if q < n and zn > 1e-14 * max(1.0, gpp) else math.inf
-            step = dual_step(t1, t2, x, z, u, r, q)
+            step = min(t1, t2)
             if step == math.inf:
                 return False  # the constraints cannot all hold
+            if t2 < math.inf:
+                for i in range(n):
+                    x[i] += step * z[i]
+            for a in range(q):
+                u[a] -= step * r[a]
+            u[q] += step
             if step == t2:
                 diag = gpp - fwd_norm
                 if not diag > 1e-14 * max(1.0, abs(gpp)):

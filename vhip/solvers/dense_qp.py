@@ -128,24 +128,6 @@ def _projections(B, C):
     return True, Binv, W, C @ W
 
 
-@jit(inline="always")
-def dual_step(t1, t2, x, z, u, r, q) -> float:
-    r"""The step of Goldfarb and Idnani's dual method, :math:`\min(t_1, t_2)`: the partial step
-    ``t1`` (an active inequality's multiplier reaches 0) or the full one ``t2`` (the added constraint
-    holds). Moves ``x`` along ``z`` (when ``t2`` is finite) and the active multipliers ``u`` (the
-    added one at ``u[q]``); returns the step, inf when neither is finite (infeasible)."""
-    step = min(t1, t2)
-    if step == math.inf:
-        return step
-    if t2 < math.inf:
-        for i in range(x.shape[0]):
-            x[i] += step * z[i]
-    for a in range(q):
-        u[a] -= step * r[a]
-    u[q] += step
-    return step
-
-
 @jit
 def dual_qp(B, g, C, b, meq, x, mult) -> bool:
     r"""Goldfarb and Idnani's dual active-set method: :math:`\min \frac12 x^T B x + g^T x` subject to
@@ -221,9 +203,15 @@ def dual_qp(B, g, C, b, meq, x, mult) -> bool:
             slack = sp * (b[p] - row_dot(C, p, x))
             # (with n constraints active, p depends on them: z is rounding, and only a dual step is right)
             t2 = slack / zn if q < n and zn > 1e-14 * max(1.0, G[p, p]) else math.inf
-            step = dual_step(t1, t2, x, z, u, r, q)
+            step = min(t1, t2)
             if step == math.inf:
                 return False  # the constraints cannot all hold
+            if t2 < math.inf:
+                for i in range(n):
+                    x[i] += step * z[i]
+            for a in range(q):
+                u[a] -= step * r[a]
+            u[q] += step
             if step == t2:
                 active[q] = p
                 is_active[p] = True
@@ -332,4 +320,4 @@ def primal_qp(B, g, C, b, meq, x, mult) -> bool:
     return False
 
 
-__all__ = ["cholesky_solve", "dot", "dual_qp", "dual_step", "primal_qp", "row_dot", "spd_inverse"]
+__all__ = ["cholesky_solve", "dot", "dual_qp", "primal_qp", "row_dot", "spd_inverse"]
