@@ -190,6 +190,8 @@ def box_dual_qp(B, g, C, b, meq, lower, upper, x, mult) -> bool:
             slack = -sp * xp
             # (with n constraints active, p depends on them: z is rounding, and only a dual step is right)
             t2 = slack / zn if q < n and zn > 1e-14 * max(1.0, gpp) else math.inf
+            # (the step as in dense_qp.dual_qp, written out: a shared helper taking x, z, u and r cost
+            # 15% of this function's time, docs/notes/stepping.md)
             step = min(t1, t2)
             if step == math.inf:
                 return False  # the constraints cannot all hold
