@@ -89,6 +89,9 @@ HOLD_TOLERANCE = (0.005, 0.05)
 """``(position [m], velocity [m/s])``: how far the measured CoM state may be from the last plan's
 prediction for a swing to keep following that plan when a replan finds none (``hold``)."""
 
+BINDING_PROFILES = ("latest", "cheapest")
+"""What :class:`StepStabilizer` may follow when the swing-time limit binds (its ``binding_profile``)."""
+
 
 class NoStepFound(NoSolutionFound):
     """No capture in place and no step either.
@@ -166,6 +169,12 @@ class StepStabilizer(Controller):
             Replanning puts a new grid in s on the remaining motion, and near a limit the plans
             on it can fall short where the plan the CoM follows does not: without this, the
             controller could commit to a step and give it up a few cycles later.
+        binding_profile: The profile a swing follows when the swing-time limit binds (the
+            cost-optimal one would land too early): ``"latest"`` (default), the latest-step profile,
+            which keeps the most time in hand and warm-starts the next cycle's search (about 0.5
+            ms per plan near the limit); or ``"cheapest"``, :func:`vhip.stepping.plan_step`'s
+            profile, the cheapest that lands at the swing time (a compiled SQP, tens of
+            microseconds where it converges), with no time in hand.
 
     Raises:
         ProblemError: A bad parameter (naming it): candidates that are not
@@ -198,6 +207,7 @@ class StepStabilizer(Controller):
         max_leg_length: float | None = None,
         friction: float | None = None,
         hold: bool = True,
+        binding_profile: str = "latest",
     ) -> None:
         self.initial_contact = check_stance(contact, "contact")
         self._data = setup(
@@ -212,6 +222,7 @@ class StepStabilizer(Controller):
         self.sequence = check.boolean("sequence", sequence)
         self.lookahead = check.boolean("lookahead", lookahead)
         self.hold = check.boolean("hold", hold)
+        self.binding_profile = check.choice("binding_profile", binding_profile, BINDING_PROFILES)
         self.step_duration = check.nonnegative("step_duration", step_duration, unit="s")
         self.swing_refinements = _refinements(swing_refinements, self._data.limits.nb_steps)
         finer = (self._data.limits.nb_steps * m for m in self.swing_refinements)
@@ -524,7 +535,8 @@ class StepStabilizer(Controller):
         pairs = self._pairs_of(self.stance, footholds)
         warm = self._warm_omega if len(footholds) == 1 and footholds[0] is self.target else 0.0
         plan = plan_pairs(
-            self.stance, footholds, pairs, com, comd, data, self.criterion, latest_when_binding=True,
+            self.stance, footholds, pairs, com, comd, data, self.criterion,
+            latest_when_binding=self.binding_profile == "latest",
             warm_omega=warm, bounds=self._bounds,
         )  # fmt: skip
         # a binding swing-time limit: the next cycle refines the latest step from this omega_i
