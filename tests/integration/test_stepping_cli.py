@@ -216,6 +216,20 @@ def test_verdict_over_every_candidate_and_a_step_at_once(capsys, tmp_path):
     assert json.loads(out_json.read_text())["support_switch_times"] == [0.0]  # the JSON agrees
 
 
+def test_binding_profile_option(capsys, tmp_path):
+    """--binding-profile cheapest at 0.9 m/s, T = 0.3 s: lands at the swing time and comes to rest;
+    the JSON records the option; a value not offered exits 2."""
+    out_json = tmp_path / "run.json"
+    args = ["step", "--speed", "0.9", "--min-step-time", "0.3", "--binding-profile", "cheapest"]
+    assert main([*args, "--json", str(out_json)]) == 0
+    text = capsys.readouterr().out
+    assert "steps taken        1 (touchdown at 0.300 s)" in text and "came to rest       yes" in text
+    assert json.loads(out_json.read_text())["settings"]["binding_profile"] == "cheapest"
+    with pytest.raises(SystemExit) as exc:
+        main(["step", "--binding-profile", "fastest"])
+    assert exc.value.code == 2
+
+
 def test_failed_run_skips_the_animation(tmp_path, capsys):
     """A run that fails at its first cycle has nothing to animate: a note, exit 1, the figure still made."""
     plot, video = tmp_path / "fail.png", tmp_path / "fail.gif"

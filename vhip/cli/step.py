@@ -72,6 +72,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     ctl.add_argument(
         "--criterion", choices=("cost", "latest", "nearest"), default="cost", help="foothold choice"
     )
+    ctl.add_argument(
+        "--binding-profile",
+        choices=("latest", "cheapest"),
+        default="latest",
+        help="profile a swing follows where --min-step-time binds: the latest step (most time in hand) "
+        "or plan_step's cheapest one (faster to plan)",
+    )
     ctl.add_argument("--nb-steps", type=count(2, 1000), default=10, help="grid size N")
     ctl.add_argument(
         "--swing-refinements",
@@ -276,7 +283,8 @@ def run(args: argparse.Namespace) -> int:
         stance, candidates, min_step_time=args.min_step_time, dt=args.dt, nb_steps=args.nb_steps,
         criterion=args.criterion, sequence=walk, swing_refinements=args.swing_refinements,
         max_height=args.max_height, min_height=args.min_height, cop_margin=args.cop_margin,
-        max_leg_length=args.max_leg_length, friction=args.friction, **limits,
+        max_leg_length=args.max_leg_length, friction=args.friction, binding_profile=args.binding_profile,
+        **limits,
     )  # fmt: skip
     if not walk:
         try:
