@@ -115,21 +115,13 @@ def test_cheapest_binding_profile_reaches_the_same_limit(distance, step_time):
     """binding_profile="cheapest" (plan_step's SQP profile, no time in hand) brings to rest the same
     largest speed as the default latest-step profile, the touchdown not before the swing time, and
     the first cycle above it fails (docs/notes/experiments/binding_profile_probe.py has all seven cells)."""
-    stance, target, com = study.scenario("B", distance)
     first_cycle = study.verdict_range("B", distance, step_time, study.speeds(0.5, 1.6))[1]
-
-    def run(speed):
-        controller = vhip.StepStabilizer(
-            stance, [target], min_step_time=step_time, dt=study.DT, cop_margin=study.NOTES_COP_MARGIN,
-            binding_profile="cheapest", **study.LIMITS,
-        )  # fmt: skip
-        return vhip.simulate(controller, com, [speed, 0.0, 0.0], dt=study.DT, duration=6.0, stop_at_rest=True)
-
-    result = run(first_cycle)
+    result = study.run("B", distance, step_time, first_cycle, binding_profile="cheapest")
     assert study.came_to_rest(result)
     assert touchdown_time(result) >= step_time - 1e-9
     check_controls(result)
-    assert not study.came_to_rest(run(round(first_cycle + 0.01, 2)))
+    assert not study.came_to_rest(study.run("B", distance, step_time, round(first_cycle + 0.01, 2),
+                                            binding_profile="cheapest"))  # fmt: skip
 
 
 def test_binding_profile_is_checked():

@@ -87,12 +87,19 @@ def verdict_range(
 
 
 def run(
-    name: str, distance: float, min_step_time: float, speed: float, rise: float = 0.0, duration: float = 6.0
+    name: str,
+    distance: float,
+    min_step_time: float,
+    speed: float,
+    rise: float = 0.0,
+    duration: float = 6.0,
+    **options: Any,
 ) -> Any:
-    """Closed loop of :class:`vhip.stepping.StepStabilizer` (the one foothold of the scenario)."""
+    """Closed loop of :class:`vhip.stepping.StepStabilizer` (the one foothold of the scenario);
+    ``options`` are further controller parameters (``binding_profile=``...)."""
     stance, target, com = scenario(name, distance, rise)
     controller = StepStabilizer(
-        stance, [target], min_step_time=min_step_time, dt=DT, cop_margin=NOTES_COP_MARGIN, **LIMITS
+        stance, [target], min_step_time=min_step_time, dt=DT, cop_margin=NOTES_COP_MARGIN, **LIMITS, **options
     )
     return simulate(controller, com, [speed, 0.0, 0.0], dt=DT, duration=duration, stop_at_rest=True)
 

@@ -12,8 +12,9 @@ with :math:`B` positive definite, by Goldfarb and Idnani's dual active-set metho
 a matrix: their projections are columns of :math:`B^{-1}` and their values entries of :math:`x`,
 and the Cholesky factor of the active rows' Gram matrix :math:`C_A B^{-1} C_A^T` grows by one
 row when a constraint is added (it is computed again only when one is dropped). On the SQP of
-:mod:`vhip.stepping.late_cost` (10 stiffnesses, 4 general rows, 20 bounds) it is several times
-faster than the general form, which builds and multiplies the whole constraint matrix.
+:mod:`vhip.stepping.late_cost` (10 stiffnesses, 4 general rows, 20 bounds) it takes about half the
+time of the general form, which builds and multiplies the whole constraint matrix (1.4 against
+2.7 us, ``docs/notes/experiments/dense_qp_bench.py``).
 """
 
 from __future__ import annotations

@@ -21,9 +21,10 @@ sequential quadratic programming method from the cost-optimal profile, so it fin
 Each iteration solves the quadratic model (Powell-damped BFGS, started at the cost's exact
 Hessian) with the two constraints linearised (:math:`\nabla h` and :math:`\nabla t_{sw}` exact,
 :func:`vhip.stepping.timing.switch_time_gradient`) and the bounds, by the dual active-set method
-(:func:`vhip.solvers.dense_qp.dual_qp`), or, when the bounds cannot meet the linearised rows, as
-an elastic problem by the primal one (:func:`vhip.solvers.dense_qp.primal_qp`); then it takes a
-backtracking step on an :math:`\ell_1` merit function. The result is checked, not trusted: h is
+with the bounds apart (:func:`vhip.solvers.box_qp.box_dual_qp`), or, when the bounds cannot meet
+the linearised rows, as an elastic problem by the primal one
+(:func:`vhip.solvers.dense_qp.primal_qp`); then it takes a backtracking step on an :math:`\ell_1`
+merit function. The result is checked, not trusted: h is
 restored exactly along the segment to an extreme profile at the same :math:`\omega_i`
 (:func:`vhip.stepping.timing.root_between`), and the profile must step at or after :math:`T` and
 keep every bound, or the caller falls back to the blend of :mod:`vhip.stepping.plan_kernel`.
